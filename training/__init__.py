@@ -1,0 +1,3 @@
+"""Training, evaluation and benchmark scripts for the load-control agents."""
+
+__all__: list[str] = []

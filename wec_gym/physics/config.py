@@ -1,0 +1,214 @@
+"""Configuration of the wave energy converter: frozen dataclasses with SI fields.
+
+Derived values (displaced volume, hydrostatic stiffness, inertia) are properties; the
+only numbers typed here are the seed study's stated values and documented defaults.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from .hydro import HydroData
+
+__all__ = ["BuoyConfig", "ExtraForce", "LinearDamperPTO", "RadiationConfig", "WECConfig"]
+
+
+def _require(name: str, value: float, low: float, high: float = np.inf, *, low_open: bool = True) -> None:
+    """Raise ValueError unless ``low < value <= high`` (``low <= value`` if not open)."""
+    ok = np.isfinite(value) and (value > low if low_open else value >= low) and value <= high
+    if not ok:
+        bracket = "(" if low_open else "["
+        raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
+
+
+@dataclass(frozen=True)
+class BuoyConfig:
+    """Floating vertical-cylinder buoy, heave only.
+
+    Parameters
+    ----------
+    diameter : float
+        Diameter ``D`` [m].
+    height : float
+        Height of the cylinder [m] (above-water part = height - draft).
+    draft : float
+        Draft at equilibrium [m].
+    water_depth : float
+        Water depth ``h`` [m].
+    rho : float
+        Water density [kg/m^3].
+    g : float
+        Gravitational acceleration [m/s^2].
+    mass : float or None
+        Moving mass ``M`` of buoy and translator [kg]; ``None`` gives the displaced
+        mass ``rho * pi D^2 / 4 * draft`` (a freely floating buoy).
+    """
+
+    diameter: float = 4.0
+    height: float = 1.0
+    draft: float = 0.5
+    water_depth: float = 20.0
+    rho: float = 1025.0
+    g: float = 9.81
+    mass: float | None = None
+
+    def __post_init__(self) -> None:
+        _require("diameter", self.diameter, 0.0, 100.0)
+        _require("height", self.height, 0.0, 100.0)
+        _require("draft", self.draft, 0.0, self.height)
+        _require("water_depth", self.water_depth, self.draft, 1e4)
+        _require("rho", self.rho, 500.0, 2000.0)
+        _require("g", self.g, 0.0, 100.0)
+        if self.mass is not None:
+            _require("mass", self.mass, 0.0, 1e9)
+
+    @property
+    def waterplane_area(self) -> float:
+        """``pi D^2 / 4`` [m^2]."""
+        return np.pi * self.diameter**2 / 4.0
+
+    @property
+    def displaced_volume(self) -> float:
+        """Submerged volume at equilibrium [m^3]."""
+        return self.waterplane_area * self.draft
+
+    @property
+    def displaced_mass(self) -> float:
+        """``rho * displaced_volume`` [kg]."""
+        return self.rho * self.displaced_volume
+
+    @property
+    def moving_mass(self) -> float:
+        """``mass`` or, if unset, the displaced mass [kg]."""
+        return self.displaced_mass if self.mass is None else float(self.mass)
+
+    @property
+    def hydrostatic_stiffness(self) -> float:
+        """``K_h = rho g pi D^2 / 4`` [N/m] (seed study, eq. 11)."""
+        return self.rho * self.g * self.waterplane_area
+
+
+@dataclass(frozen=True)
+class LinearDamperPTO:
+    """Mechanical linear damper PTO: ``F_pto = -c z'``.
+
+    Parameters
+    ----------
+    c : float
+        Damping coefficient [N s/m], >= 0.
+    """
+
+    c: float
+
+    def __post_init__(self) -> None:
+        _require("c", self.c, 0.0, 1e9, low_open=False)
+
+
+@dataclass(frozen=True)
+class ExtraForce:
+    """Additional heave force ``F = -k z - b z' - q z'|z'|`` (mooring, viscous drag, ...).
+
+    Its work appears in the energy ledger as ``"extra_work"``.
+
+    Parameters
+    ----------
+    stiffness : float
+        Extra spring stiffness ``k`` [N/m].
+    damping : float
+        Extra linear damping ``b`` [N s/m].
+    quadratic_drag : float
+        Quadratic drag coefficient ``q = rho C_d A_p / 2`` [N s^2/m^2], >= 0.
+    """
+
+    stiffness: float = 0.0
+    damping: float = 0.0
+    quadratic_drag: float = 0.0
+
+    def __post_init__(self) -> None:
+        _require("stiffness", self.stiffness, -np.inf, np.inf)
+        _require("damping", self.damping, -np.inf, np.inf)
+        _require("quadratic_drag", self.quadratic_drag, 0.0, np.inf, low_open=False)
+
+
+@dataclass(frozen=True)
+class RadiationConfig:
+    """How the radiation memory is realised.
+
+    Parameters
+    ----------
+    fit_tolerance : float
+        Relative fit error allowed for the state-space model against ``B(omega)`` and
+        ``A(omega) - A_inf`` [-].
+    max_order : int
+        Highest state-space order tried.
+    """
+
+    fit_tolerance: float = 0.01
+    max_order: int = 16
+
+    def __post_init__(self) -> None:
+        _require("fit_tolerance", self.fit_tolerance, 0.0, 0.5)
+        if int(self.max_order) != self.max_order or not (2 <= self.max_order <= 40):
+            raise ValueError(f"max_order must be an integer in [2, 40]; got {self.max_order!r}")
+
+
+def _default_hydro() -> HydroData:
+    return HydroData.default()
+
+
+@dataclass(frozen=True)
+class WECConfig:
+    """The whole converter: buoy, hydrodynamic data, PTO and extra forces.
+
+    Parameters
+    ----------
+    buoy : BuoyConfig
+        Geometry and mass.
+    pto : LinearDamperPTO
+        Power take-off.
+    hydro : HydroData
+        BEM coefficients of this buoy; must match its diameter, draft, depth, rho and g.
+    radiation : RadiationConfig
+        State-space fit settings.
+    extra_force : ExtraForce or None
+        Additional force model.
+    """
+
+    buoy: BuoyConfig = field(default_factory=BuoyConfig)
+    pto: Any = field(default_factory=lambda: LinearDamperPTO(c=4.0e4))
+    hydro: HydroData = field(default_factory=_default_hydro, repr=False)
+    radiation: RadiationConfig = field(default_factory=RadiationConfig)
+    extra_force: ExtraForce | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.pto, LinearDamperPTO):
+            raise TypeError(f"pto must be a LinearDamperPTO; got {type(self.pto).__name__}")
+        for name in ("diameter", "draft", "water_depth", "rho", "g"):
+            expected = float(getattr(self.buoy, name))
+            stored = self.hydro.attrs.get(name)
+            if stored is not None and not np.isclose(float(stored), expected, rtol=1e-9):
+                raise ValueError(
+                    f"hydro was computed for {name} = {float(stored):g}, but buoy.{name} = "
+                    f"{expected:g}; compute matching data with HydroData.cylinder(...)"
+                )
+
+    @classmethod
+    def paper(cls) -> WECConfig:
+        """The seed study's buoy (D 4 m, height 1 m, draft 0.5 m, h 20 m) with a linear damper."""
+        return cls()
+
+    def with_pto(self, pto: LinearDamperPTO) -> WECConfig:
+        """A copy with another PTO."""
+        return replace(self, pto=pto)
+
+    def with_buoy(self, buoy: BuoyConfig, hydro: HydroData | None = None) -> WECConfig:
+        """A copy with another buoy (and the hydrodynamic data computed for it)."""
+        return replace(self, buoy=buoy, hydro=self.hydro if hydro is None else hydro)
+
+    @property
+    def inertia(self) -> float:
+        """``M + A_inf`` [kg], the inertia of the Cummins equation."""
+        return self.buoy.moving_mass + self.hydro.added_mass_inf

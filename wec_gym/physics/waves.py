@@ -1,0 +1,371 @@
+"""Incident waves: regular waves, wave spectra and irregular-wave realisations.
+
+Convention (used throughout the package): the undisturbed elevation at the buoy axis is
+
+.. math:: \\eta(t) = \\sum_i a_i \\cos(\\omega_i t + \\theta_i)
+          = \\mathrm{Re} \\sum_i a_i e^{i \\theta_i} e^{+i \\omega_i t},
+
+so a complex amplitude ``a e^{i theta}`` multiplies ``exp(+i omega t)``. The heave
+excitation force of the same wave is ``Re sum_i X(omega_i) a_i e^{i theta_i} e^{i omega_i t}``
+with ``X`` the excitation coefficient of :class:`wec_gym.physics.hydro.HydroData`.
+
+Irregular waves (seed study, eqs. 2-4): component amplitudes
+``a_i = sqrt(2 S(omega_i) d omega)`` and phases uniform in ``[0, 2 pi)``. Each
+frequency lies at a random position inside its bin, so that the record does not repeat
+with the period ``2 pi / d omega`` of an evenly spaced grid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import integrate
+
+from .signals import harmonic_sum
+
+__all__ = [
+    "SPECTRA",
+    "IrregularWave",
+    "RegularWave",
+    "Wave",
+    "WaveComponents",
+    "bretschneider_spectrum",
+    "jonswap_spectrum",
+    "pierson_moskowitz_spectrum",
+    "spectral_moment",
+]
+
+FloatArray = NDArray[np.float64]
+SpectrumName = Literal["pierson-moskowitz", "jonswap", "bretschneider"]
+SPECTRA: tuple[str, ...] = ("pierson-moskowitz", "jonswap", "bretschneider")
+
+
+def _check_sea_state(Hs: float, Tp: float) -> None:
+    if not (np.isfinite(Hs) and Hs > 0.0):
+        raise ValueError(f"Hs must be a finite significant wave height > 0 m; got {Hs!r}")
+    if not (np.isfinite(Tp) and Tp > 0.0):
+        raise ValueError(f"Tp must be a finite peak period > 0 s; got {Tp!r}")
+
+
+def pierson_moskowitz_spectrum(omega: ArrayLike, Hs: float, Tp: float) -> FloatArray:
+    """Pierson-Moskowitz spectrum in the (Hs, Tp) form of the seed study (eq. 4).
+
+    .. math:: S(\\omega) = \\frac{5 \\pi^4 H_s^2}{T_p^4 \\omega^5}
+              \\exp\\left(-\\frac{20 \\pi^4}{T_p^4 \\omega^4}\\right)
+
+    Its zeroth moment is exactly ``Hs**2 / 16`` and its peak lies at ``2 pi / Tp``.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s].
+    Hs : float
+        Significant wave height [m].
+    Tp : float
+        Peak period [s].
+
+    Returns
+    -------
+    ndarray
+        Spectral density [m^2 s/rad]; 0 at ``omega <= 0``.
+    """
+    _check_sea_state(Hs, Tp)
+    w = np.asarray(omega, dtype=float)
+    out = np.zeros_like(w)
+    pos = w > 0.0
+    wp = w[pos]
+    out[pos] = 5.0 * np.pi**4 * Hs**2 / (Tp**4 * wp**5) * np.exp(-20.0 * np.pi**4 / (Tp**4 * wp**4))
+    return out
+
+
+def bretschneider_spectrum(omega: ArrayLike, Hs: float, Tp: float) -> FloatArray:
+    """Two-parameter Bretschneider spectrum.
+
+    .. math:: S(\\omega) = \\frac{5}{16} \\frac{\\omega_p^4}{\\omega^5} H_s^2
+              \\exp\\left(-\\frac{5}{4} \\frac{\\omega_p^4}{\\omega^4}\\right),
+              \\quad \\omega_p = 2 \\pi / T_p
+
+    Written out, this is the same function as the seed study's (Hs, Tp) form of the
+    Pierson-Moskowitz spectrum: the two names coincide once both Hs and Tp are given.
+    Both names are kept because the literature uses both.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s].
+    Hs : float
+        Significant wave height [m].
+    Tp : float
+        Peak period [s].
+
+    Returns
+    -------
+    ndarray
+        Spectral density [m^2 s/rad].
+    """
+    _check_sea_state(Hs, Tp)
+    w = np.asarray(omega, dtype=float)
+    wpk = 2.0 * np.pi / Tp
+    out = np.zeros_like(w)
+    pos = w > 0.0
+    r4 = (wpk / w[pos]) ** 4
+    out[pos] = 5.0 / 16.0 * Hs**2 * r4 / w[pos] * np.exp(-1.25 * r4)
+    return out
+
+
+@cache
+def _jonswap_normalisation(gamma: float, sigma_a: float, sigma_b: float) -> float:
+    """Factor that brings the peak-enhanced spectrum back to m0 = Hs^2 / 16."""
+
+    def shape(x: float) -> float:  # omega / omega_p, Hs = 4, Tp = 2 pi
+        sigma = sigma_a if x <= 1.0 else sigma_b
+        pm = 5.0 / 16.0 * 16.0 / x**5 * np.exp(-1.25 / x**4)
+        return pm * gamma ** np.exp(-((x - 1.0) ** 2) / (2.0 * sigma**2))
+
+    m0 = sum(
+        integrate.quad(shape, lo, hi, limit=200)[0]
+        for lo, hi in ((0.05, 1.0), (1.0, 5.0), (5.0, np.inf))
+    )
+    return 1.0 / m0  # Hs = 4 m has m0 = 1 m^2
+
+
+def jonswap_spectrum(
+    omega: ArrayLike,
+    Hs: float,
+    Tp: float,
+    gamma: float = 3.3,
+    sigma_a: float = 0.07,
+    sigma_b: float = 0.09,
+) -> FloatArray:
+    """JONSWAP spectrum: Bretschneider shape times a peak enhancement, normalised to Hs.
+
+    .. math:: S(\\omega) = \\alpha_\\gamma S_B(\\omega)\\,
+              \\gamma^{\\exp(-(\\omega - \\omega_p)^2 / (2 \\sigma^2 \\omega_p^2))}
+
+    with ``sigma = sigma_a`` below the peak and ``sigma_b`` above. The factor
+    ``alpha_gamma`` is computed by quadrature so that ``m0 = Hs**2 / 16`` exactly.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s].
+    Hs : float
+        Significant wave height [m].
+    Tp : float
+        Peak period [s].
+    gamma : float
+        Peak enhancement factor [-], in [1, 10].
+    sigma_a, sigma_b : float
+        Relative peak widths below and above the peak [-].
+
+    Returns
+    -------
+    ndarray
+        Spectral density [m^2 s/rad].
+    """
+    if not (1.0 <= gamma <= 10.0):
+        raise ValueError(f"gamma must be a peak enhancement factor in [1, 10]; got {gamma!r}")
+    w = np.asarray(omega, dtype=float)
+    wpk = 2.0 * np.pi / Tp
+    sigma = np.where(w <= wpk, sigma_a, sigma_b)
+    peak = gamma ** np.exp(-((w - wpk) ** 2) / (2.0 * sigma**2 * wpk**2))
+    alpha = _jonswap_normalisation(float(gamma), float(sigma_a), float(sigma_b))
+    return alpha * peak * bretschneider_spectrum(w, Hs, Tp)
+
+
+def spectral_moment(omega: ArrayLike, spectrum: ArrayLike, order: int = 0) -> float:
+    """Spectral moment ``m_n = int omega^n S(omega) d omega`` by the trapezoidal rule.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency grid [rad/s].
+    spectrum : array_like
+        Spectral density on that grid [m^2 s/rad].
+    order : int
+        Moment order ``n``.
+
+    Returns
+    -------
+    float
+        ``m_n`` [m^2 (rad/s)^n].
+    """
+    w = np.asarray(omega, dtype=float)
+    return float(np.trapezoid(w**order * np.asarray(spectrum, dtype=float), w))
+
+
+@dataclass(frozen=True)
+class WaveComponents:
+    """One realisation of a wave as harmonic components.
+
+    Parameters
+    ----------
+    omega : ndarray
+        Angular frequencies [rad/s].
+    amplitude : ndarray
+        Real amplitudes ``a_i`` [m].
+    phase : ndarray
+        Phases ``theta_i`` [rad].
+    """
+
+    omega: FloatArray
+    amplitude: FloatArray
+    phase: FloatArray
+
+    @property
+    def complex_amplitude(self) -> NDArray[np.complex128]:
+        """``a_i exp(i theta_i)`` [m], multiplying ``exp(+i omega_i t)``."""
+        return self.amplitude * np.exp(1j * self.phase)
+
+    def elevation(self, t: ArrayLike) -> FloatArray:
+        """Elevation ``eta(t)`` at the buoy axis, without ramp [m]."""
+        return harmonic_sum(self.omega, self.complex_amplitude, t)[0]
+
+
+class Wave:
+    """Base of the incident waves: anything that yields :class:`WaveComponents`."""
+
+    def components(self, rng: np.random.Generator | None = None) -> WaveComponents:
+        """The harmonic components of this wave [rad/s, m, rad]."""
+        raise NotImplementedError
+
+    @property
+    def peak_period(self) -> float:
+        """Period of the dominant component [s]."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class RegularWave(Wave):
+    """Regular (monochromatic) wave ``eta = a cos(omega t + phase)``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Wave amplitude ``a`` [m] (half the wave height).
+    omega : float
+        Angular frequency [rad/s].
+    phase : float
+        Phase at ``t = 0`` [rad].
+    """
+
+    amplitude: float
+    omega: float
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.amplitude) and self.amplitude >= 0.0):
+            raise ValueError(f"amplitude must be a finite wave amplitude >= 0 m; got {self.amplitude!r}")
+        if not (np.isfinite(self.omega) and self.omega > 0.0):
+            raise ValueError(f"omega must be a finite angular frequency > 0 rad/s; got {self.omega!r}")
+        if not np.isfinite(self.phase):
+            raise ValueError(f"phase must be finite [rad]; got {self.phase!r}")
+
+    @property
+    def height(self) -> float:
+        """Wave height ``2 a`` [m]."""
+        return 2.0 * self.amplitude
+
+    @property
+    def peak_period(self) -> float:
+        """Wave period ``2 pi / omega`` [s]."""
+        return 2.0 * np.pi / self.omega
+
+    def components(self, rng: np.random.Generator | None = None) -> WaveComponents:
+        """The single component; ``rng`` is ignored (a regular wave is deterministic)."""
+        return WaveComponents(
+            omega=np.array([self.omega]),
+            amplitude=np.array([self.amplitude]),
+            phase=np.array([self.phase]),
+        )
+
+
+@dataclass(frozen=True)
+class IrregularWave(Wave):
+    """Irregular long-crested sea state from a wave spectrum.
+
+    Parameters
+    ----------
+    Hs : float
+        Significant wave height [m].
+    Tp : float
+        Peak period [s].
+    spectrum : {"pierson-moskowitz", "jonswap", "bretschneider"}
+        Spectrum shape (see the ``*_spectrum`` functions of this module).
+    gamma : float
+        JONSWAP peak enhancement factor [-]; used only for ``"jonswap"``.
+    seed : int, numpy.random.Generator or None
+        Source of the random phases and frequency offsets. An int gives the same
+        realisation every time; ``None`` draws a fresh one unless ``components`` is given
+        a generator.
+    n_components : int
+        Number of harmonic components, at least 10.
+    omega_range : (float, float) or None
+        Frequency band [rad/s]; default ``(0.5, 5) * 2 pi / Tp``, which holds all but
+        about 0.2 % of the energy of the Pierson-Moskowitz spectrum.
+    """
+
+    Hs: float
+    Tp: float
+    spectrum: SpectrumName = "pierson-moskowitz"
+    gamma: float = 3.3
+    seed: int | np.random.Generator | None = field(default=None, compare=False)
+    n_components: int = 300
+    omega_range: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        _check_sea_state(self.Hs, self.Tp)
+        if self.spectrum not in SPECTRA:
+            raise ValueError(f"spectrum must be one of {SPECTRA}; got {self.spectrum!r}")
+        if self.spectrum == "jonswap" and not (1.0 <= self.gamma <= 10.0):
+            raise ValueError(f"gamma must be a peak enhancement factor in [1, 10]; got {self.gamma!r}")
+        if int(self.n_components) != self.n_components or self.n_components < 10:
+            raise ValueError(f"n_components must be an integer >= 10; got {self.n_components!r}")
+        lo, hi = self.band
+        if not (0.0 < lo < hi and np.isfinite(hi)):
+            raise ValueError(
+                f"omega_range must be (low, high) with 0 < low < high < inf rad/s; got {self.omega_range!r}"
+            )
+
+    @property
+    def peak_period(self) -> float:
+        """Peak period ``Tp`` [s]."""
+        return self.Tp
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """The frequency band the components are drawn from [rad/s]."""
+        if self.omega_range is not None:
+            return float(self.omega_range[0]), float(self.omega_range[1])
+        wp = 2.0 * np.pi / self.Tp
+        return 0.5 * wp, 5.0 * wp
+
+    def spectral_density(self, omega: ArrayLike) -> FloatArray:
+        """Spectral density of this sea state [m^2 s/rad] at ``omega`` [rad/s]."""
+        if self.spectrum == "jonswap":
+            return jonswap_spectrum(omega, self.Hs, self.Tp, self.gamma)
+        if self.spectrum == "bretschneider":
+            return bretschneider_spectrum(omega, self.Hs, self.Tp)
+        return pierson_moskowitz_spectrum(omega, self.Hs, self.Tp)
+
+    def components(self, rng: np.random.Generator | None = None) -> WaveComponents:
+        """Draw a realisation: frequencies at random offsets inside equal bins, random phases.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator, optional
+            Overrides ``seed``; the env passes its own ``np_random`` here.
+        """
+        if rng is None:
+            rng = self.seed if isinstance(self.seed, np.random.Generator) else np.random.default_rng(self.seed)
+        lo, hi = self.band
+        n = int(self.n_components)
+        d_omega = (hi - lo) / n
+        omega = lo + d_omega * (np.arange(n) + rng.uniform(0.0, 1.0, n))
+        amplitude = np.sqrt(2.0 * self.spectral_density(omega) * d_omega)
+        phase = rng.uniform(0.0, 2.0 * np.pi, n)
+        return WaveComponents(omega=omega, amplitude=amplitude, phase=phase)
