@@ -1,5 +1,7 @@
 """Wave spectra, realisations and tabulated signals."""
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy import integrate
@@ -19,7 +21,7 @@ SEA_STATES = [(0.8, 2 * np.pi / 0.8), (2.0, 8.0), (3.0, 12.0), (0.5, 4.0)]
 def zeroth_moment(spectrum, Tp):
     wp = 2 * np.pi / Tp
     edges = (0.01 * wp, wp, 5 * wp, np.inf)
-    return sum(integrate.quad(spectrum, a, b, limit=400)[0] for a, b in zip(edges, edges[1:]))
+    return sum(integrate.quad(spectrum, a, b, limit=400)[0] for a, b in itertools.pairwise(edges))
 
 
 @pytest.mark.parametrize("name", SPECTRA)
@@ -45,13 +47,17 @@ def test_seed_pierson_moskowitz_formula():
     """The seed study's eq. 4, evaluated by hand at one point."""
     Hs, Tp, w = 0.8, 2 * np.pi / 0.8, 1.1
     expected = 5 * np.pi**4 * Hs**2 / (Tp**4 * w**5) * np.exp(-20 * np.pi**4 / (Tp**4 * w**4))
-    assert pierson_moskowitz_spectrum(np.array([w]), Hs, Tp)[0] == pytest.approx(expected, rel=1e-14)
+    assert pierson_moskowitz_spectrum(np.array([w]), Hs, Tp)[0] == pytest.approx(
+        expected, rel=1e-14
+    )
 
 
 def test_jonswap_with_gamma_one_is_pierson_moskowitz():
     w = np.linspace(0.2, 5.0, 200)
     np.testing.assert_allclose(
-        jonswap_spectrum(w, 1.5, 7.0, gamma=1.0), pierson_moskowitz_spectrum(w, 1.5, 7.0), rtol=1e-6
+        jonswap_spectrum(w, 1.5, 7.0, gamma=1.0),
+        pierson_moskowitz_spectrum(w, 1.5, 7.0),
+        rtol=1e-6,
     )
 
 
@@ -145,7 +151,10 @@ def test_bad_irregular_wave_arguments(kwargs, match):
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
-    [({"amplitude": -0.1, "omega": 1.0}, "amplitude"), ({"amplitude": 0.4, "omega": 0.0}, "omega")],
+    [
+        ({"amplitude": -0.1, "omega": 1.0}, "amplitude"),
+        ({"amplitude": 0.4, "omega": 0.0}, "omega"),
+    ],
 )
 def test_bad_regular_wave_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -155,5 +164,7 @@ def test_bad_regular_wave_arguments(kwargs, match):
 def test_regular_wave_elevation():
     wave = RegularWave(amplitude=0.4, omega=0.8, phase=0.3)
     t = np.linspace(0, 20, 11)
-    np.testing.assert_allclose(wave.components().elevation(t), 0.4 * np.cos(0.8 * t + 0.3), atol=1e-14)
+    np.testing.assert_allclose(
+        wave.components().elevation(t), 0.4 * np.cos(0.8 * t + 0.3), atol=1e-14
+    )
     assert wave.height == 0.8

@@ -16,7 +16,9 @@ from .hydro import HydroData
 __all__ = ["BuoyConfig", "ExtraForce", "LinearDamperPTO", "RadiationConfig", "WECConfig"]
 
 
-def _require(name: str, value: float, low: float, high: float = np.inf, *, low_open: bool = True) -> None:
+def _require(
+    name: str, value: float, low: float, high: float = np.inf, *, low_open: bool = True
+) -> None:
     """Raise ValueError unless ``low < value <= high`` (``low <= value`` if not open)."""
     ok = np.isfinite(value) and (value > low if low_open else value >= low) and value <= high
     if not ok:

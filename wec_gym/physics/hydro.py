@@ -76,6 +76,8 @@ def wavenumber(omega: ArrayLike, water_depth: float, g: float = 9.81) -> FloatAr
             lambda k, wi=wi: g * k * np.tanh(k * water_depth) - wi**2,
             kd * 0.5,
             max(kd, wi / np.sqrt(g * water_depth)) * 2.0 + 1e-12,
+            xtol=1e-15,
+            rtol=1e-15,
         )
     return out
 

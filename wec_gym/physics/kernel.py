@@ -70,8 +70,11 @@ def heave_run(
         ``record_start + j`` of the outputs.
     inertia, stiffness : float
         ``M + A_inf`` [kg] and ``K_h`` [N/m].
-    ss_a, ss_b, ss_c : ndarray
-        Radiation state space.
+    ss_a : ndarray, shape (3, n)
+        Bands ``[sub, main, super]`` of the radiation state matrix in real modal form
+        (:attr:`RadiationStateSpace.bands`).
+    ss_b, ss_c : ndarray, shape (n,)
+        Input and output vectors of the radiation state space.
     pto_damping : float
         Damper coefficient ``c`` [N s/m].
     extra : ndarray, shape (3,)
@@ -85,7 +88,7 @@ def heave_run(
     """
     n = ss_b.shape[0]
     x = y[2:].copy()
-    xs = np.empty(n)
+    xs = np.zeros(n + 2)  # stage radiation state, padded with a zero at each end
     dx = np.empty((4, n))
     rate = np.empty((4, 2 + N_WORK))  # per stage: dz, dv, then the four powers
     kx, bx, qx = extra[0], extra[1], extra[2]
@@ -103,21 +106,23 @@ def heave_run(
             if s == 0:
                 zs, vs, f_e = z, v, f0
                 for i in range(n):
-                    xs[i] = x[i]
+                    xs[i + 1] = x[i]
             else:
                 h = dt if s == 3 else 0.5 * dt
                 zs = z + h * rate[s - 1, 0]
                 vs = v + h * rate[s - 1, 1]
                 f_e = f_next if s == 3 else fh
                 for i in range(n):
-                    xs[i] = x[i] + h * dx[s - 1, i]
+                    xs[i + 1] = x[i] + h * dx[s - 1, i]
             f_rad = 0.0
             for i in range(n):
-                f_rad += ss_c[i] * xs[i]
-                acc = ss_b[i] * vs
-                for j in range(n):
-                    acc += ss_a[i, j] * xs[j]
-                dx[s, i] = acc
+                f_rad += ss_c[i] * xs[i + 1]
+                dx[s, i] = (
+                    ss_b[i] * vs
+                    + ss_a[0, i] * xs[i]
+                    + ss_a[1, i] * xs[i + 1]
+                    + ss_a[2, i] * xs[i + 2]
+                )
             f_ext = -kx * zs - bx * vs - qx * vs * abs(vs)
             rate[s, 0] = vs
             rate[s, 1] = (f_e - stiffness * zs - f_rad - pto_damping * vs + f_ext) / inertia
@@ -130,7 +135,9 @@ def heave_run(
         for i in range(n):
             x[i] += w6 * (dx[0, i] + 2.0 * dx[1, i] + 2.0 * dx[2, i] + dx[3, i])
         for k in range(N_WORK):
-            work[k] += w6 * (rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k])
+            work[k] += w6 * (
+                rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k]
+            )
         if (step + 1) % record_every == 0:
             out_state[row, 0] = z
             out_state[row, 1] = v
@@ -171,6 +178,7 @@ def heave_run_reference(
 
     excitation = HermiteTable(exc_t0, exc_h, exc_value, exc_slope)
     k_x, b_x, q_x = extra
+    a_matrix = np.diag(ss_a[1]) + np.diag(ss_a[0, 1:], -1) + np.diag(ss_a[2, :-1], 1)
 
     def rates(t, state):
         """d/dt of the augmented state [z, v, x..., W_exc, W_rad, W_pto, W_x]."""
@@ -181,7 +189,7 @@ def heave_run_reference(
         f_x = -k_x * z - b_x * v - q_x * v * abs(v)
         accel = (f_e - stiffness * z - f_rad + f_pto + f_x) / inertia
         return np.concatenate(
-            [[v, accel], ss_a @ x + ss_b * v, [f_e * v, f_rad * v, -f_pto * v, f_x * v]]
+            [[v, accel], a_matrix @ x + ss_b * v, [f_e * v, f_rad * v, -f_pto * v, f_x * v]]
         )
 
     state = np.concatenate([y, work])
@@ -263,7 +271,9 @@ def heave_run_convolution(
         z += w6 * (rate[0, 0] + 2.0 * rate[1, 0] + 2.0 * rate[2, 0] + rate[3, 0])
         v += w6 * (rate[0, 1] + 2.0 * rate[1, 1] + 2.0 * rate[2, 1] + rate[3, 1])
         for k in range(N_WORK):
-            work[k] += w6 * (rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k])
+            work[k] += w6 * (
+                rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k]
+            )
         n = step + 1
         vel[n] = v
         acc = 0.5 * irf[0] * v

@@ -147,6 +147,21 @@ class RadiationStateSpace:
         """The larger of the two relative fit errors [-]."""
         return max(self.damping_fit_error, self.added_mass_fit_error)
 
+    @property
+    def bands(self) -> FloatArray:
+        """``A`` as three bands ``[sub, main, super]``, shape (3, n), for the kernels.
+
+        ``A`` is block diagonal with 1x1 and 2x2 blocks (real modal form), so these bands
+        hold all of it: ``sub[i] = A[i, i-1]``, ``main[i] = A[i, i]``,
+        ``super[i] = A[i, i+1]`` (zero where the index leaves the matrix).
+        """
+        n = self.order
+        out = np.zeros((3, n))
+        out[0, 1:] = np.diag(self.A, -1)
+        out[1] = np.diag(self.A)
+        out[2, :-1] = np.diag(self.A, 1)
+        return out
+
     def transfer(self, omega: ArrayLike) -> NDArray[np.complex128]:
         """``K_hat(omega) = C (i omega I - A)^-1 B = B_fit + i omega (A_fit - A_inf)`` [N s/m]."""
         w = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -162,21 +177,59 @@ class RadiationStateSpace:
         return np.real(np.exp(np.outer(tt, lam)) @ (left * right))
 
 
-def _era(samples: FloatArray, dt: float, order: int) -> tuple[FloatArray, ...] | None:
-    """Continuous-time (A, B, C) whose impulse response matches ``samples`` at ``k dt``."""
-    n = samples.shape[0] // 2
-    rows = np.arange(n)[:, None] + np.arange(n)[None, :]
-    h0, h1 = samples[rows], samples[rows + 1]
-    u, s, vt = np.linalg.svd(h0)
-    sr = np.sqrt(s[:order])
-    obs = u[:, :order] * sr
-    ctr = (vt[:order].T * sr).T
-    a_d = (u[:, :order].T @ h1 @ vt[:order].T) / np.outer(sr, sr)
-    lam, vec = np.linalg.eig(a_d)
-    if np.any(np.abs(lam) >= 1.0) or np.any((np.abs(lam.imag) < 1e-12) & (lam.real <= 0.0)):
-        return None  # unstable, or no continuous-time counterpart
-    a_c = vec @ np.diag(np.log(lam) / dt) @ np.linalg.inv(vec)
-    return np.real(a_c), ctr[:, 0].copy(), obs[0].copy()
+class _HankelRealisation:
+    """Kung's eigensystem realisation of sampled impulse-response values ``K(k dt)``."""
+
+    def __init__(self, samples: FloatArray, dt: float) -> None:
+        n = samples.shape[0] // 2
+        rows = np.arange(n)[:, None] + np.arange(n)[None, :]
+        self.dt = dt
+        self.u, self.s, self.vt = np.linalg.svd(samples[rows])
+        self.shifted = samples[rows + 1]
+
+    def system(self, order: int) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+        """Continuous-time (A, B, C) of the given order, or None if it has no stable one."""
+        sr = np.sqrt(self.s[:order])
+        u, vt = self.u[:, :order], self.vt[:order]
+        a_d = (u.T @ self.shifted @ vt.T) / np.outer(sr, sr)
+        lam, vec = np.linalg.eig(a_d)
+        if np.any(np.abs(lam) >= 1.0) or np.any((np.abs(lam.imag) < 1e-12) & (lam.real <= 0.0)):
+            return None  # unstable, or a real negative eigenvalue without a logarithm
+        a_c = np.real(vec @ np.diag(np.log(lam) / self.dt) @ np.linalg.inv(vec))
+        return a_c, vt[:, 0] * sr, u[0] * sr
+
+
+def _real_modal_form(
+    a: FloatArray, b: FloatArray, c: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Similarity transform to block-diagonal real modal form (1x1 and 2x2 blocks).
+
+    A complex pair ``sigma +- i w`` with eigenvector ``p + i q`` becomes the block
+    ``[[sigma, w], [-w, sigma]]`` in the basis ``(p, q)``; the input-output map is
+    unchanged, and each kernel stage costs O(n) instead of O(n^2).
+    """
+    lam, vec = np.linalg.eig(a)
+    order = np.argsort(np.abs(lam.imag) + 1e-9 * np.abs(lam.real))
+    columns: list[FloatArray] = []
+    blocks: list[int] = []
+    for k in order:
+        if lam[k].imag < -1e-12 * abs(lam[k]):
+            continue  # the conjugate partner of a pair already taken
+        v = vec[:, k]
+        if abs(lam[k].imag) <= 1e-12 * abs(lam[k]):
+            columns.append(np.real(v) / np.linalg.norm(np.real(v)))
+            blocks.append(1)
+        else:
+            scale = np.linalg.norm(v)
+            columns.extend([v.real / scale, v.imag / scale])
+            blocks.append(2)
+    t = np.column_stack(columns)
+    t_inv = np.linalg.inv(t)
+    a_m = t_inv @ a @ t
+    # clear the round-off outside the blocks
+    block_id = np.repeat(np.arange(len(blocks)), blocks)
+    mask = block_id[:, None] == block_id[None, :]
+    return np.where(mask, a_m, 0.0), t_inv @ b, c @ t
 
 
 def fit_radiation_state_space(
@@ -211,19 +264,24 @@ def fit_radiation_state_space(
     if not (0.0 < tolerance < 1.0):
         raise ValueError(f"tolerance must be a relative error in (0, 1); got {tolerance!r}")
     if np.pi / dt <= hydro.omega[-1]:
-        raise ValueError(f"dt must satisfy pi / dt > omega_max = {hydro.omega[-1]:g} rad/s; got {dt!r} s")
+        raise ValueError(
+            f"dt must satisfy pi / dt > omega_max = {hydro.omega[-1]:g} rad/s; got {dt!r} s"
+        )
     samples = impulse_response(hydro, np.arange(0.0, t_max, dt))
     b_ref = hydro.radiation_damping
     a_ref = hydro.added_mass - hydro.added_mass_inf
+    realisation = _HankelRealisation(samples, dt)
     best: RadiationStateSpace | None = None
     for order in range(2, max_order + 1):
-        abc = _era(samples, dt, order)
+        abc = realisation.system(order)
         if abc is None:
             continue
-        a, b, c = abc
+        a, b, c = _real_modal_form(*abc)
         if np.any(np.linalg.eigvals(a).real >= 0.0):
             continue
-        trial = RadiationStateSpace(A=a, B=b, C=c, damping_fit_error=np.inf, added_mass_fit_error=np.inf)
+        trial = RadiationStateSpace(
+            A=a, B=b, C=c, damping_fit_error=np.inf, added_mass_fit_error=np.inf
+        )
         k_hat = trial.transfer(hydro.omega)
         model = RadiationStateSpace(
             A=a,

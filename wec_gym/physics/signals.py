@@ -244,7 +244,9 @@ class HermiteTable:
         u = (tt - self.t0) / self.h
         k = np.minimum(u.astype(np.int64), self.value.shape[0] - 2)
         s = u - k
-        return _hermite(self.value[k], self.value[k + 1], self.slope[k], self.slope[k + 1], s, self.h)
+        return _hermite(
+            self.value[k], self.value[k + 1], self.slope[k], self.slope[k + 1], s, self.h
+        )
 
 
 def _hermite(y0, y1, d0, d1, s, h):

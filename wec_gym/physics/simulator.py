@@ -100,7 +100,9 @@ class SimulationResult:
         i1 = int(np.searchsorted(self.time, t_end - 1e-9))
         return i0, min(i1, self.time.size - 1)
 
-    def mean_power(self, kind: str = "mechanical", t_start: float = 0.0, t_end: float | None = None) -> float:
+    def mean_power(
+        self, kind: str = "mechanical", t_start: float = 0.0, t_end: float | None = None
+    ) -> float:
         """Time-averaged power over ``[t_start, t_end]`` from the work integrals [W].
 
         Parameters
@@ -145,7 +147,9 @@ class SimulationResult:
             ds[name].attrs.update(units=units, long_name=long_name)
         for name in self.work:
             ds[name].attrs.update(units="J", long_name=f"cumulative {name.replace('_', ' ')}")
-        ds.attrs.update({k: v if isinstance(v, (int, float, str)) else str(v) for k, v in self.attrs.items()})
+        ds.attrs.update(
+            {k: v if isinstance(v, (int, float, str)) else str(v) for k, v in self.attrs.items()}
+        )
         return ds
 
     def save(self, path: str | Path) -> Path:
@@ -174,7 +178,7 @@ def _check_step(duration: float, dt: float, record_dt: float | None) -> int:
     ratio = record_dt / dt
     if not (np.isfinite(ratio) and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
         raise ValueError(f"record_dt must be a whole multiple of dt = {dt:g} s; got {record_dt!r}")
-    return int(round(ratio))
+    return round(ratio)
 
 
 def simulate(
@@ -228,10 +232,13 @@ def simulate(
         raise ValueError(f"radiation must be 'state-space' or 'convolution'; got {radiation!r}")
     if backend not in ("numba", "python"):
         raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
-    for name, value in (("initial_position", initial_position), ("initial_velocity", initial_velocity)):
+    for name, value in (
+        ("initial_position", initial_position),
+        ("initial_velocity", initial_velocity),
+    ):
         if not np.isfinite(value):
             raise ValueError(f"{name} must be finite; got {value!r}")
-    n_steps = int(round(duration / dt))
+    n_steps = round(duration / dt)
     hydro = config.hydro
     if wave is None:
         components = WaveComponents(np.array([1.0]), np.array([0.0]), np.array([0.0]))
@@ -257,19 +264,26 @@ def simulate(
     stiffness = buoy.hydrostatic_stiffness
     extra = config.extra_force
     extra_coeffs = np.array(
-        [0.0, 0.0, 0.0] if extra is None else [extra.stiffness, extra.damping, extra.quadratic_drag]
+        [0.0, 0.0, 0.0]
+        if extra is None
+        else [extra.stiffness, extra.damping, extra.quadratic_drag]
     )
     n_rec = n_steps // record_every + 1
     out_state = np.zeros((n_rec, 3))
     out_work = np.zeros((n_rec, N_WORK))
-    attrs: dict[str, object] = {"dt": dt, "duration": t_end, "radiation": radiation, "ramp_duration": ramp}
+    attrs: dict[str, object] = {
+        "dt": dt,
+        "duration": t_end,
+        "radiation": radiation,
+        "ramp_duration": ramp,
+    }
     if wave is not None:
         attrs["wave"] = repr(wave)
 
     if radiation == "convolution":
         if record_every != 1:
             raise ValueError("record_dt must equal dt for the convolution path")
-        irf = impulse_response(hydro, dt * np.arange(int(round(30.0 / dt))))
+        irf = impulse_response(hydro, dt * np.arange(round(30.0 / dt)))
         heave_run_convolution(
             initial_position, initial_velocity, dt, n_steps, inertia, stiffness, irf,
             pto.c, extra_coeffs, excitation.t0, excitation.h, excitation.value,
@@ -297,14 +311,14 @@ def simulate(
                 steps = min(chunk, n_steps - done)
                 run(
                     y, work, done * dt, dt, steps, record_every, 1 + done // record_every,
-                    inertia, stiffness, ss.A, ss.B, ss.C, pto.c, extra_coeffs,
+                    inertia, stiffness, ss.bands, ss.B, ss.C, pto.c, extra_coeffs,
                     excitation.t0, excitation.h, excitation.value, excitation.slope,
                     out_state, out_work,
                 )  # fmt: skip
                 done += steps
                 bar.update(steps)
 
-    time = dt * record_every * np.arange(n_rec)
+    time: FloatArray = np.arange(n_rec, dtype=np.float64) * (dt * record_every)
     return SimulationResult(
         time=time,
         eta=elevation(time),

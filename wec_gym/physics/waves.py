@@ -78,7 +78,9 @@ def pierson_moskowitz_spectrum(omega: ArrayLike, Hs: float, Tp: float) -> FloatA
     out = np.zeros_like(w)
     pos = w > 0.0
     wp = w[pos]
-    out[pos] = 5.0 * np.pi**4 * Hs**2 / (Tp**4 * wp**5) * np.exp(-20.0 * np.pi**4 / (Tp**4 * wp**4))
+    out[pos] = (
+        5.0 * np.pi**4 * Hs**2 / (Tp**4 * wp**5) * np.exp(-20.0 * np.pi**4 / (Tp**4 * wp**4))
+    )
     return out
 
 
@@ -259,9 +261,13 @@ class RegularWave(Wave):
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.amplitude) and self.amplitude >= 0.0):
-            raise ValueError(f"amplitude must be a finite wave amplitude >= 0 m; got {self.amplitude!r}")
+            raise ValueError(
+                f"amplitude must be a finite wave amplitude >= 0 m; got {self.amplitude!r}"
+            )
         if not (np.isfinite(self.omega) and self.omega > 0.0):
-            raise ValueError(f"omega must be a finite angular frequency > 0 rad/s; got {self.omega!r}")
+            raise ValueError(
+                f"omega must be a finite angular frequency > 0 rad/s; got {self.omega!r}"
+            )
         if not np.isfinite(self.phase):
             raise ValueError(f"phase must be finite [rad]; got {self.phase!r}")
 
@@ -322,7 +328,9 @@ class IrregularWave(Wave):
         if self.spectrum not in SPECTRA:
             raise ValueError(f"spectrum must be one of {SPECTRA}; got {self.spectrum!r}")
         if self.spectrum == "jonswap" and not (1.0 <= self.gamma <= 10.0):
-            raise ValueError(f"gamma must be a peak enhancement factor in [1, 10]; got {self.gamma!r}")
+            raise ValueError(
+                f"gamma must be a peak enhancement factor in [1, 10]; got {self.gamma!r}"
+            )
         if int(self.n_components) != self.n_components or self.n_components < 10:
             raise ValueError(f"n_components must be an integer >= 10; got {self.n_components!r}")
         lo, hi = self.band
@@ -361,7 +369,11 @@ class IrregularWave(Wave):
             Overrides ``seed``; the env passes its own ``np_random`` here.
         """
         if rng is None:
-            rng = self.seed if isinstance(self.seed, np.random.Generator) else np.random.default_rng(self.seed)
+            rng = (
+                self.seed
+                if isinstance(self.seed, np.random.Generator)
+                else np.random.default_rng(self.seed)
+            )
         lo, hi = self.band
         n = int(self.n_components)
         d_omega = (hi - lo) / n

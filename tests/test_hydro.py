@@ -1,0 +1,117 @@
+"""The shipped BEM data: physical consistency and the data class itself."""
+
+import numpy as np
+import pytest
+
+import wec_gym as wg
+from wec_gym.physics.hydro import wavenumber
+from wec_gym.physics.radiation import impulse_response, kramers_kronig_added_mass
+
+
+def test_dispersion_relation():
+    w = np.array([0.1, 0.8, 3.0])
+    k = wavenumber(w, 20.0)
+    np.testing.assert_allclose(9.81 * k * np.tanh(20.0 * k), w**2, rtol=1e-12)
+    np.testing.assert_allclose(wavenumber(w, np.inf), w**2 / 9.81)
+
+
+def test_haskind_capture_width_bound(hydro):
+    """|X|^2 / (8 B) = J lambda / (2 pi) per unit wave amplitude, within 2 % (finite depth).
+
+    J = rho g c_g / 2 is the incident energy flux per metre of crest per m^2 of amplitude
+    and lambda / (2 pi) = 1 / k the capture width of an axisymmetric heaving body.
+    """
+    rho, g, h = hydro.rho, hydro.g, hydro.water_depth
+    w = hydro.omega
+    k = wavenumber(w, h, g)
+    c_g = 0.5 * w / k * (1 + 2 * k * h / np.sinh(2 * k * h))
+    bound = 0.5 * rho * g * c_g / k
+    b = hydro.radiation_damping
+    significant = b > 1e-3 * b.max()  # where B is not at round-off level
+    ratio = (np.abs(hydro.excitation) ** 2 / (8 * b))[significant] / bound[significant]
+    assert significant.sum() > 0.8 * w.size
+    np.testing.assert_allclose(ratio, 1.0, atol=0.02)
+
+
+def test_low_frequency_excitation_tends_to_hydrostatic_stiffness(hydro):
+    """The buoy follows a very long wave: X(omega -> 0) -> +K_h (within 1 % at the lowest omega)."""
+    x0 = hydro.excitation[0]
+    assert x0.real == pytest.approx(hydro.hydrostatic_stiffness, rel=0.01)
+    assert abs(x0.imag) < 0.01 * abs(x0)
+
+
+def test_hydrostatics_match_geometry(hydro, paper_config):
+    buoy = paper_config.buoy
+    assert hydro.hydrostatic_stiffness == pytest.approx(buoy.hydrostatic_stiffness, rel=1e-6)
+    assert hydro.displaced_mass == pytest.approx(buoy.displaced_mass, rel=1e-6)
+
+
+def test_kramers_kronig_consistency(hydro):
+    """A(omega) - A_inf from B(omega) through K(t) matches the BEM added mass.
+
+    Within 2 % of max |A - A_inf| over 0.2-6 rad/s: the BEM grid stops at its highest
+    frequency and K(t) is truncated at 60 s, which bounds the agreement.
+    """
+    w = hydro.omega[(hydro.omega >= 0.2) & (hydro.omega <= 6.0)]
+    bem = hydro.added_mass_at(w) - hydro.added_mass_inf
+    kk = kramers_kronig_added_mass(hydro, w)
+    scale = np.max(np.abs(hydro.added_mass - hydro.added_mass_inf))
+    assert np.max(np.abs(kk - bem)) < 0.02 * scale
+
+
+def test_impulse_response_recovers_damping(hydro):
+    """B(omega) = int K(t) cos(omega t) dt (the inverse transform), within 1 % of max B."""
+    t = np.arange(0.0, 60.0, 0.01)
+    k = impulse_response(hydro, t)
+    w = hydro.omega[(hydro.omega >= 0.2) & (hydro.omega <= 6.0)]
+    weights = np.full_like(t, 0.01)
+    weights[[0, -1]] /= 2
+    b = np.cos(np.outer(w, t)) @ (weights * k)
+    assert np.max(np.abs(b - hydro.radiation_damping_at(w))) < 0.01 * hydro.radiation_damping.max()
+
+
+def test_netcdf_round_trip(hydro, tmp_path):
+    path = tmp_path / "hydro.nc"
+    hydro.to_netcdf(path)
+    back = wg.HydroData.from_netcdf(path)
+    np.testing.assert_array_equal(back.excitation, hydro.excitation)
+    np.testing.assert_array_equal(back.added_mass, hydro.added_mass)
+    assert back.added_mass_inf == hydro.added_mass_inf
+    ds = back.to_xarray()
+    assert ds["radiation_damping"].attrs["units"] == "N s/m"
+    assert ds["excitation"].attrs["units"] == "N/m"
+    assert ds.attrs["water_depth"] == 20.0
+
+
+def test_provenance_is_recorded(hydro):
+    for key in ("capytaine_version", "mesh", "mesh_convergence", "time_convention"):
+        assert key in hydro.attrs, key
+    assert hydro.attrs["time_convention"] == "exp(+i omega t)"
+
+
+def test_interpolation_outside_the_grid_is_an_error(hydro):
+    with pytest.raises(ValueError, match="omega must lie in"):
+        hydro.excitation_at([hydro.omega[-1] * 1.5])
+
+
+def test_invalid_data_is_rejected(hydro):
+    with pytest.raises(ValueError, match="radiation_damping"):
+        wg.HydroData(
+            omega=hydro.omega,
+            added_mass=hydro.added_mass,
+            radiation_damping=-hydro.radiation_damping,
+            excitation=hydro.excitation,
+            added_mass_inf=hydro.added_mass_inf,
+            hydrostatic_stiffness=hydro.hydrostatic_stiffness,
+            displaced_mass=hydro.displaced_mass,
+        )
+    with pytest.raises(ValueError, match="added_mass_inf"):
+        wg.HydroData(
+            omega=hydro.omega,
+            added_mass=hydro.added_mass,
+            radiation_damping=hydro.radiation_damping,
+            excitation=hydro.excitation,
+            added_mass_inf=np.nan,
+            hydrostatic_stiffness=hydro.hydrostatic_stiffness,
+            displaced_mass=hydro.displaced_mass,
+        )

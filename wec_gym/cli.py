@@ -1,0 +1,133 @@
+"""The ``wec-gym`` command line.
+
+``wec-gym simulate`` runs the heave model in a regular or irregular wave, prints a
+power summary and writes the time series (netCDF or CSV) and a plot.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["main"]
+
+
+def _positive(text: str) -> float:
+    value = float(text)
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0; got {text}")
+    return value
+
+
+def _non_negative(text: str) -> float:
+    value = float(text)
+    if not (np.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0; got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``wec-gym`` and its subcommands."""
+    from .physics.waves import SPECTRA
+
+    parser = argparse.ArgumentParser(
+        prog="wec-gym", description="Wave-to-wire model of a point-absorber wave energy converter."
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser(
+        "simulate",
+        help="simulate the buoy in a wave and summarise its power",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    wave = sim.add_argument_group("wave")
+    wave.add_argument("--wave", choices=["regular", "irregular"], default="regular")
+    wave.add_argument("--height", type=_positive, default=0.8, help="regular wave height H [m]")
+    wave.add_argument(
+        "--omega", type=_positive, default=0.8, help="regular wave frequency [rad/s]"
+    )
+    wave.add_argument("--hs", type=_positive, default=0.8, help="significant wave height [m]")
+    wave.add_argument("--tp", type=_positive, default=2 * np.pi / 0.8, help="peak period [s]")
+    wave.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
+    wave.add_argument("--gamma", type=_positive, default=3.3, help="JONSWAP peak enhancement [-]")
+    wave.add_argument("--seed", type=int, default=1, help="seed of the wave phases")
+    run = sim.add_argument_group("run")
+    run.add_argument("--duration", type=_positive, default=300.0, help="simulated time [s]")
+    run.add_argument("--dt", type=_positive, default=1e-3, help="time step [s]")
+    run.add_argument("--record-dt", type=_positive, default=0.01, help="output sample spacing [s]")
+    run.add_argument("--t-start", type=_non_negative, default=None,
+                     help="start of the averaging window [s] (default: a third of the run)")  # fmt: skip
+    pto = sim.add_argument_group("power take-off")
+    pto.add_argument(
+        "--damping", type=_non_negative, default=4.0e4, help="linear damper c [N s/m]"
+    )
+    out = sim.add_argument_group("output")
+    out.add_argument("--output", type=Path, default=None, help="time series file (.nc or .csv)")
+    out.add_argument("--plot", type=Path, default=None, help="PNG of the time series")
+    out.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    return parser
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from . import IrregularWave, LinearDamperPTO, RegularWave, WECConfig, simulate
+    from .physics.waves import Wave
+
+    wave: Wave
+    if args.wave == "regular":
+        wave = RegularWave(amplitude=args.height / 2, omega=args.omega)
+        label = f"regular wave H = {args.height:g} m, omega = {args.omega:g} rad/s"
+    else:
+        wave = IrregularWave(
+            Hs=args.hs, Tp=args.tp, spectrum=args.spectrum, gamma=args.gamma, seed=args.seed
+        )
+        label = f"{args.spectrum} sea Hs = {args.hs:g} m, Tp = {args.tp:.3g} s, seed {args.seed}"
+    config = WECConfig.paper().with_pto(LinearDamperPTO(c=args.damping))
+    started = time.perf_counter()
+    result = simulate(
+        config,
+        wave,
+        args.duration,
+        args.dt,
+        record_dt=args.record_dt,
+        progress=not args.no_progress,
+    )
+    elapsed = time.perf_counter() - started
+    t_start = args.duration / 3 if args.t_start is None else args.t_start
+    ledger = result.energy_ledger(t_start=t_start)
+    print(f"{label}; linear damper c = {args.damping:g} N s/m")
+    print(f"simulated {args.duration:g} s at dt = {args.dt:g} s in {elapsed:.2f} s "
+          f"({args.duration / elapsed:,.0f} x real time)")  # fmt: skip
+    print(f"averaged over t >= {t_start:g} s:")
+    for kind in ("excitation", "radiated", "mechanical"):
+        print(f"  mean {kind:<11s} power {result.mean_power(kind, t_start) / 1e3:10.3f} kW")
+    print(f"  heave std {np.std(result.position[result.time >= t_start]):.3f} m, "
+          f"energy ledger residual {ledger['residual']:.3e} J "
+          f"({abs(ledger['residual']) / max(abs(ledger['pto_work']), 1e-300):.1e} of PTO work)")  # fmt: skip
+    if args.output is not None:
+        print(f"time series written to {result.save(args.output)}")
+    if args.plot is not None:
+        from .plotting import plot_time_series
+
+        plot_time_series(result, args.plot, title=label)
+        print(f"plot written to {args.plot}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``wec-gym`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "simulate":
+            return _simulate(args)
+    except ValueError as error:
+        print(f"wec-gym: error: {error}", file=sys.stderr)
+        return 2
+    return 1  # pragma: no cover - argparse rejects unknown commands
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

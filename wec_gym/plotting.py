@@ -1,0 +1,54 @@
+"""Figures of simulation results (matplotlib, Agg backend: no screen needed)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .physics.simulator import SimulationResult
+
+__all__ = ["plot_time_series"]
+
+
+def plot_time_series(result: SimulationResult, path: str | Path, title: str = "") -> Path:
+    """Plot elevation, heave position, velocity and PTO power against time; save as PNG.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A finished simulation.
+    path : str or Path
+        Output PNG file.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = result.time
+    fig, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True, constrained_layout=True)
+    axes[0].plot(t, result.eta, color="tab:blue", lw=0.8)
+    axes[0].set_ylabel("elevation η [m]")
+    axes[1].plot(t, result.position, color="tab:green", lw=0.8)
+    axes[1].set_ylabel("heave z [m]")
+    axes[2].plot(t, result.velocity, color="tab:orange", lw=0.8)
+    axes[2].set_ylabel("velocity ż [m/s]")
+    axes[3].plot(t, result.pto_power / 1e3, color="tab:red", lw=0.8)
+    axes[3].set_ylabel("PTO power [kW]")
+    axes[3].set_xlabel("time t [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
