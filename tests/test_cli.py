@@ -13,7 +13,7 @@ def test_simulate_writes_series_and_plot(tmp_path, capsys):
                  "--output", str(out), "--plot", str(png)])  # fmt: skip
     assert code == 0
     text = capsys.readouterr().out
-    assert "mean mechanical  power" in text
+    assert "mean mechanical" in text and "mean load" in text
     with xr.open_dataset(out) as ds:
         assert ds["position"].attrs["units"] == "m"
         assert ds.sizes["time"] == 601

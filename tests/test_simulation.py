@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from scipy.linalg import expm
+from scipy.optimize import curve_fit
 
 import wec_gym as wg
 from wec_gym.physics.frequency_domain import heave_response, optimal_passive_damping
@@ -60,10 +61,11 @@ def linear_system_matrix(config, damping):
     return s
 
 
-@pytest.mark.parametrize("damping", [0.0, 2.0e4])
+@pytest.mark.parametrize("damping", [0.0, 5.0e3])
 def test_free_decay_matches_state_space_eigenvalues(paper_config, damping):
-    """Free decay from z0 = 0.2 m: z(t) equals expm(S t) y0 within 1e-6 of z0, and its period
-    equals 2 pi / Im(lambda) of the heave eigenvalue within 0.5 %."""
+    """Free decay from z0 = 0.2 m: z(t) equals expm(S t) y0 within 1e-6 of z0, and a damped
+    cosine fitted over periods 1-6 has the heave eigenvalue's frequency (1 %) and decay
+    rate (5 %); the other modes of the radiation states bound that agreement."""
     config = paper_config.with_pto(wg.LinearDamperPTO(c=damping))
     z0 = 0.2
     res = wg.simulate(config, None, duration=30.0, initial_position=z0, record_dt=0.01)
@@ -80,13 +82,17 @@ def test_free_decay_matches_state_space_eigenvalues(paper_config, damping):
     lam, vec = np.linalg.eig(s)
     heave_share = np.abs(vec[0]) / np.linalg.norm(vec, axis=0)
     heave_share[lam.imag <= 0] = 0
-    dominant = lam[np.argmax(heave_share)]  # the heave mode of buoy plus radiation
-    z = res.position
-    t = res.time
-    up = np.nonzero((z[:-1] < 0) & (z[1:] >= 0) & (t[:-1] > 5.0))[0]
-    crossings = t[up] - z[up] * (t[up + 1] - t[up]) / (z[up + 1] - z[up])
-    period = np.mean(np.diff(crossings))
-    assert period == pytest.approx(2 * np.pi / dominant.imag, rel=0.005)
+    mode = lam[np.argmax(heave_share)]  # the heave mode of buoy plus radiation states
+    period = 2 * np.pi / mode.imag
+    window = (res.time > period) & (res.time < 6 * period)
+    t, z = res.time[window], res.position[window]
+
+    def damped(t, a, sigma, omega, phase):
+        return a * np.exp(sigma * t) * np.cos(omega * t + phase)
+
+    fit, _ = curve_fit(damped, t, z, p0=[z0, mode.real, mode.imag, 0.0])
+    assert fit[2] == pytest.approx(mode.imag, rel=0.01)
+    assert fit[1] == pytest.approx(mode.real, rel=0.05)
 
 
 def test_kernel_and_python_twin_agree(paper_config):
@@ -122,18 +128,18 @@ def test_energy_ledger_closes_in_irregular_waves():
     assert res.energy_ledger(100.0)["extra_work"] < 0  # drag and damping only take energy
 
 
-def test_ledger_power_agrees_with_instantaneous_power(paper_config):
-    res = wg.simulate(paper_config, wg.RegularWave(0.4, 0.8), duration=100.0)
+def test_ledger_power_agrees_with_instantaneous_power(damper_config):
+    res = wg.simulate(damper_config, wg.RegularWave(0.4, 0.8), duration=100.0)
     direct = np.trapezoid(res.pto_power[res.time >= 50.0], res.time[res.time >= 50.0]) / 50.0
     assert res.mean_power("mechanical", 50.0) == pytest.approx(direct, rel=1e-6)
 
 
-def test_convolution_path_agrees_with_state_space(paper_config):
+def test_convolution_path_agrees_with_state_space(damper_config):
     """Direct convolution with K(t) and the state-space model: heave within 1 % (RMS / std)."""
     wave = wg.IrregularWave(Hs=1.0, Tp=6.0, seed=9)
     kwargs = dict(duration=120.0, dt=2e-3)
-    ss = wg.simulate(paper_config, wave, **kwargs)
-    conv = wg.simulate(paper_config, wave, radiation="convolution", **kwargs)
+    ss = wg.simulate(damper_config, wave, **kwargs)
+    conv = wg.simulate(damper_config, wave, radiation="convolution", **kwargs)
     rms = np.sqrt(np.mean((ss.position - conv.position) ** 2))
     assert rms < 0.01 * np.std(ss.position)
     assert conv.mean_power("mechanical", 30.0) == pytest.approx(

@@ -62,9 +62,23 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--t-start", type=_non_negative, default=None,
                      help="start of the averaging window [s] (default: a third of the run)")  # fmt: skip
     pto = sim.add_argument_group("power take-off")
+    pto.add_argument("--pto", choices=["generator", "damper"], default="generator",
+                     help="generator chain (seed study) or a linear mechanical damper")  # fmt: skip
     pto.add_argument(
-        "--damping", type=_non_negative, default=4.0e4, help="linear damper c [N s/m]"
+        "--load",
+        choices=["A", "B", "C", "ac"],
+        default="A",
+        help="A: resistor; B: R parallel C; C: C parallel (R + source E); ac: three-phase "
+        "resistive load without rectifier",
     )
+    pto.add_argument("--resistance", type=_positive, default=3.0, help="load resistance R [ohm]")
+    pto.add_argument("--capacitance", type=_positive, default=0.06, help="DC capacitance C [F]")
+    pto.add_argument("--source-voltage", type=_non_negative, default=100.0,
+                     help="Load C source voltage E [V]")  # fmt: skip
+    pto.add_argument("--connection", choices=["star", "delta"], default="delta",
+                     help="connection of the AC load")  # fmt: skip
+    pto.add_argument("--damping", type=_non_negative, default=4.0e4,
+                     help="linear damper c [N s/m] (with --pto damper)")  # fmt: skip
     out = sim.add_argument_group("output")
     out.add_argument("--output", type=Path, default=None, help="time series file (.nc or .csv)")
     out.add_argument("--plot", type=Path, default=None, help="PNG of the time series")
@@ -73,7 +87,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from . import IrregularWave, LinearDamperPTO, RegularWave, WECConfig, simulate
+    from . import (
+        ACResistiveLoad,
+        BatteryLoad,
+        IrregularWave,
+        LinearDamperPTO,
+        RCLoad,
+        RegularWave,
+        ResistiveLoad,
+        WECConfig,
+        simulate,
+    )
     from .physics.waves import Wave
 
     wave: Wave
@@ -85,7 +109,23 @@ def _simulate(args: argparse.Namespace) -> int:
             Hs=args.hs, Tp=args.tp, spectrum=args.spectrum, gamma=args.gamma, seed=args.seed
         )
         label = f"{args.spectrum} sea Hs = {args.hs:g} m, Tp = {args.tp:.3g} s, seed {args.seed}"
-    config = WECConfig.paper().with_pto(LinearDamperPTO(c=args.damping))
+    config = WECConfig.paper()
+    if args.pto == "damper":
+        config = config.with_pto(LinearDamperPTO(c=args.damping))
+        pto_label = f"linear damper c = {args.damping:g} N s/m"
+    else:
+        r, c, e = args.resistance, args.capacitance, args.source_voltage
+        load: ResistiveLoad | RCLoad | BatteryLoad | ACResistiveLoad
+        if args.load == "A":
+            load = ResistiveLoad(R=r)
+        elif args.load == "B":
+            load = RCLoad(R=r, C=c)
+        elif args.load == "C":
+            load = BatteryLoad(R=r, C=c, E=e)
+        else:
+            load = ACResistiveLoad(R=r, connection=args.connection)
+        config = config.with_load(load)
+        pto_label = f"generator with {load}"
     started = time.perf_counter()
     result = simulate(
         config,
@@ -98,12 +138,16 @@ def _simulate(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - started
     t_start = args.duration / 3 if args.t_start is None else args.t_start
     ledger = result.energy_ledger(t_start=t_start)
-    print(f"{label}; linear damper c = {args.damping:g} N s/m")
+    print(f"{label}; {pto_label}")
     print(f"simulated {args.duration:g} s at dt = {args.dt:g} s in {elapsed:.2f} s "
           f"({args.duration / elapsed:,.0f} x real time)")  # fmt: skip
     print(f"averaged over t >= {t_start:g} s:")
-    for kind in ("excitation", "radiated", "mechanical"):
-        print(f"  mean {kind:<11s} power {result.mean_power(kind, t_start) / 1e3:10.3f} kW")
+    kinds = ["excitation", "radiated", "mechanical"]
+    if args.pto == "generator":
+        kinds += ["stator_copper_loss", "cable_copper_loss", "diode_loss", "load"]
+    for kind in kinds:
+        name = kind.replace("_", " ")
+        print(f"  mean {name:<18s} power {result.mean_power(kind, t_start) / 1e3:10.3f} kW")
     print(f"  heave std {np.std(result.position[result.time >= t_start]):.3f} m, "
           f"energy ledger residual {ledger['residual']:.3e} J "
           f"({abs(ledger['residual']) / max(abs(ledger['pto_work']), 1e-300):.1e} of PTO work)")  # fmt: skip

@@ -1,25 +1,43 @@
-"""The physics core: waves, hydrodynamics, PTO and the time-domain kernel.
+"""The physics core: waves, hydrodynamics, generator, circuit and the time-domain kernel.
 
 Nothing here imports gymnasium; the environment in :mod:`wec_gym.envs` wraps it.
 """
 
-from .config import BuoyConfig, ExtraForce, LinearDamperPTO, RadiationConfig, WECConfig
+from .circuit import ACResistiveLoad, BatteryLoad, DiodeBridge, RCLoad, ResistiveLoad
+from .config import (
+    BuoyConfig,
+    ExtraForce,
+    GeneratorPTO,
+    LinearDamperPTO,
+    RadiationConfig,
+    WECConfig,
+)
 from .frequency_domain import HeaveResponse, heave_response, optimal_passive_damping
+from .generator import LinearGenerator, SeaCable
 from .hydro import HydroData, wavenumber
 from .radiation import RadiationStateSpace, fit_radiation_state_space, impulse_response
-from .simulator import SimulationResult, simulate
+from .simulator import PrescribedMotion, SimulationResult, simulate
 from .waves import IrregularWave, RegularWave, Wave, WaveComponents
 
 __all__ = [
+    "ACResistiveLoad",
+    "BatteryLoad",
     "BuoyConfig",
+    "DiodeBridge",
     "ExtraForce",
+    "GeneratorPTO",
     "HeaveResponse",
     "HydroData",
     "IrregularWave",
     "LinearDamperPTO",
+    "LinearGenerator",
+    "PrescribedMotion",
+    "RCLoad",
     "RadiationConfig",
     "RadiationStateSpace",
     "RegularWave",
+    "ResistiveLoad",
+    "SeaCable",
     "SimulationResult",
     "WECConfig",
     "Wave",

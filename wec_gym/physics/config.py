@@ -7,23 +7,22 @@ only numbers typed here are the seed study's stated values and documented defaul
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 import numpy as np
 
+from .checks import require_in_range as _require
+from .circuit import ACResistiveLoad, BatteryLoad, DiodeBridge, RCLoad, ResistiveLoad
+from .generator import LinearGenerator, SeaCable
 from .hydro import HydroData
 
-__all__ = ["BuoyConfig", "ExtraForce", "LinearDamperPTO", "RadiationConfig", "WECConfig"]
-
-
-def _require(
-    name: str, value: float, low: float, high: float = np.inf, *, low_open: bool = True
-) -> None:
-    """Raise ValueError unless ``low < value <= high`` (``low <= value`` if not open)."""
-    ok = np.isfinite(value) and (value > low if low_open else value >= low) and value <= high
-    if not ok:
-        bracket = "(" if low_open else "["
-        raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
+__all__ = [
+    "BuoyConfig",
+    "ExtraForce",
+    "GeneratorPTO",
+    "LinearDamperPTO",
+    "RadiationConfig",
+    "WECConfig",
+]
 
 
 @dataclass(frozen=True)
@@ -109,6 +108,53 @@ class LinearDamperPTO:
         _require("c", self.c, 0.0, 1e9, low_open=False)
 
 
+Load = ResistiveLoad | RCLoad | BatteryLoad | ACResistiveLoad
+
+
+@dataclass(frozen=True)
+class GeneratorPTO:
+    """The electrical PTO: linear generator, sea cable, rectifier and load.
+
+    Parameters
+    ----------
+    load : ResistiveLoad, RCLoad, BatteryLoad or ACResistiveLoad
+        The electrical load; the DC loads sit behind the diode bridge, the AC load on
+        the generator terminals directly.
+    generator : LinearGenerator
+        Generator parameters (seed study values by default).
+    cable : SeaCable
+        Sea-cable series impedance per phase.
+    rectifier : DiodeBridge
+        Diode parameters (used with the DC loads).
+    """
+
+    load: Load = field(default_factory=lambda: ResistiveLoad(R=3.0))
+    generator: LinearGenerator = field(default_factory=LinearGenerator)
+    cable: SeaCable = field(default_factory=SeaCable)
+    rectifier: DiodeBridge = field(default_factory=DiodeBridge)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.load, (ResistiveLoad, RCLoad, BatteryLoad, ACResistiveLoad)):
+            raise TypeError(
+                "load must be a ResistiveLoad, RCLoad, BatteryLoad or ACResistiveLoad; "
+                f"got {type(self.load).__name__}"
+            )
+
+    @property
+    def phase_inductance(self) -> float:
+        """``L_s + L_c`` [H]."""
+        return self.generator.stator_inductance + self.cable.inductance
+
+    @property
+    def phase_resistance(self) -> float:
+        """``R_s + R_c`` [ohm]."""
+        return self.generator.stator_resistance + self.cable.resistance
+
+    def with_load(self, load: Load) -> GeneratorPTO:
+        """A copy with another load."""
+        return replace(self, load=load)
+
+
 @dataclass(frozen=True)
 class ExtraForce:
     """Additional heave force ``F = -k z - b z' - q z'|z'|`` (mooring, viscous drag, ...).
@@ -169,8 +215,8 @@ class WECConfig:
     ----------
     buoy : BuoyConfig
         Geometry and mass.
-    pto : LinearDamperPTO
-        Power take-off.
+    pto : GeneratorPTO or LinearDamperPTO
+        Power take-off: the generator chain (default) or a mechanical damper.
     hydro : HydroData
         BEM coefficients of this buoy; must match its diameter, draft, depth, rho and g.
     radiation : RadiationConfig
@@ -180,14 +226,16 @@ class WECConfig:
     """
 
     buoy: BuoyConfig = field(default_factory=BuoyConfig)
-    pto: Any = field(default_factory=lambda: LinearDamperPTO(c=4.0e4))
+    pto: LinearDamperPTO | GeneratorPTO = field(default_factory=GeneratorPTO)
     hydro: HydroData = field(default_factory=_default_hydro, repr=False)
     radiation: RadiationConfig = field(default_factory=RadiationConfig)
     extra_force: ExtraForce | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.pto, LinearDamperPTO):
-            raise TypeError(f"pto must be a LinearDamperPTO; got {type(self.pto).__name__}")
+        if not isinstance(self.pto, (LinearDamperPTO, GeneratorPTO)):
+            raise TypeError(
+                f"pto must be a GeneratorPTO or LinearDamperPTO; got {type(self.pto).__name__}"
+            )
         for name in ("diameter", "draft", "water_depth", "rho", "g"):
             expected = float(getattr(self.buoy, name))
             stored = self.hydro.attrs.get(name)
@@ -199,12 +247,19 @@ class WECConfig:
 
     @classmethod
     def paper(cls) -> WECConfig:
-        """The seed study's buoy (D 4 m, height 1 m, draft 0.5 m, h 20 m) with a linear damper."""
+        """The seed study's case: buoy D 4 m, height 1 m, draft 0.5 m in 20 m of water;
+        LPMG (tau_p 50 mm, N_c 10, psi 0.4 Wb, 0.5 ohm, 11 mH), sea cable (0.5 ohm,
+        1 mH), six-diode bridge and Load A with R = 3 ohm (its irregular-wave case)."""
         return cls()
 
-    def with_pto(self, pto: LinearDamperPTO) -> WECConfig:
+    def with_pto(self, pto: LinearDamperPTO | GeneratorPTO) -> WECConfig:
         """A copy with another PTO."""
         return replace(self, pto=pto)
+
+    def with_load(self, load: Load) -> WECConfig:
+        """A copy whose generator feeds ``load`` (a damper PTO becomes the default generator)."""
+        pto = self.pto if isinstance(self.pto, GeneratorPTO) else GeneratorPTO()
+        return replace(self, pto=pto.with_load(load))
 
     def with_buoy(self, buoy: BuoyConfig, hydro: HydroData | None = None) -> WECConfig:
         """A copy with another buoy (and the hydrodynamic data computed for it)."""

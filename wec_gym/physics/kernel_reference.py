@@ -1,0 +1,218 @@
+"""Plain-Python twin of :func:`wec_gym.physics.kernel.wave_to_wire_run`.
+
+The same numerical scheme, written for reading rather than speed: NumPy vectors for the
+RK4 stages, the flux-linkage gradient evaluated phase by phase, and the rectifier step
+solved for each conduction pattern as a generic 5 x 5 linear system instead of the
+kernel's closed form. Tests compare the two to 1e-10.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .circuit import PATTERN_SIGN
+from .kernel import LOAD_BATTERY, LOAD_RESISTIVE, PTO_AC, PTO_DAMPER, PTO_RECTIFIER
+from .signals import HermiteTable
+
+__all__ = ["wave_to_wire_run_reference"]
+
+FloatArray = NDArray[np.float64]
+
+
+def flux_gradient(z: float, gen: FloatArray) -> FloatArray:
+    """``d lambda_k / dz`` of the three phases [Wb/m], straight from the model."""
+    amplitude, wavenumber, theta0, l_stator, l_translator = gen
+    upper, lower = z + l_translator / 2, z - l_translator / 2
+    overlap = min(upper, l_stator / 2) - max(lower, -l_stator / 2)
+    shorter = min(l_stator, l_translator)
+    if overlap <= 0:
+        act, act_slope = 0.0, 0.0
+    else:
+        act = overlap / shorter
+        act_slope = (float(upper < l_stator / 2) - float(lower > -l_stator / 2)) / shorter
+    phase = wavenumber * z + theta0 - 2 * np.pi * np.arange(3) / 3
+    return amplitude * (act_slope * np.sin(phase) + act * wavenumber * np.cos(phase))
+
+
+def bridge_step(b, g, v_f, y_dc, j_dc, start):
+    """Consistent conduction pattern and ``[i_0, i_1, i_2, V, V_n]`` by linear algebra."""
+    scale = 1e-12 * (np.sum(np.abs(b)) + 1.0) * g
+    order = [start] + [p for p in range(len(PATTERN_SIGN)) if p != start]
+    best, best_violation, best_solution = start, np.inf, None
+    for p in order:
+        sign = PATTERN_SIGN[p]
+        if not sign.any():
+            v = j_dc / y_dc
+            solution = np.array([0.0, 0.0, 0.0, v, 0.5 * v - 0.5 * (b.max() + b.min())])
+            violation = max(0.0, np.ptp(b) - v - 2 * v_f)
+        else:
+            # unknowns [i_0, i_1, i_2, V, V_n]
+            m = np.zeros((5, 5))
+            rhs = np.zeros(5)
+            for k in range(3):
+                if sign[k] == 0:
+                    m[k, k] = 1.0
+                else:
+                    m[k, k] = 1.0 / g
+                    m[k, 4] = -1.0
+                    m[k, 3] = 1.0 if sign[k] == 1 else 0.0
+                    rhs[k] = b[k] - v_f * sign[k]
+            m[3, :3] = 1.0  # floating neutral
+            m[4, :3] = sign == 1  # i_dc = y V - j
+            m[4, 3] = -y_dc
+            rhs[4] = -j_dc
+            solution = np.linalg.solve(m, rhs)
+            i, v, v_n = solution[:3], solution[3], solution[4]
+            terminal = b + v_n
+            violations = np.where(
+                sign == 1,
+                -i,
+                np.where(sign == -1, i, g * np.maximum(-v_f - terminal, terminal - v - v_f)),
+            )
+            violation = max(0.0, float(np.max(violations)))
+        if violation < best_violation:
+            best, best_violation, best_solution = p, violation, solution
+            if violation <= scale:
+                break
+    return best, best_solution
+
+
+def wave_to_wire_run_reference(
+    y, elec, work, t_start, dt, n_steps, record_every, record_start,
+    mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,
+    pto_kind, gen, circ, load_kind, load, resistance, out_state, out_work,
+):  # fmt: skip
+    """Same arguments and effect as :func:`wec_gym.physics.kernel.wave_to_wire_run`."""
+    excitation = HermiteTable(exc_t0, exc_h, exc_value, exc_slope)
+    inertia, stiffness, k_x, b_x, q_x, stop, k_stop, damping = mech
+    inductance, r_stator, r_cable, v_f, r_on = circ
+    cap, source, ac_factor = load
+    a_matrix = np.diag(ss_a[1]) + np.diag(ss_a[0, 1:], -1) + np.diag(ss_a[2, :-1], 1)
+    prescribed = motion_z.size > 0
+    generator = pto_kind != PTO_DAMPER
+    grad = flux_gradient if generator else (lambda z, gen: np.zeros(3))
+
+    def extra_force(z, v):
+        f = -k_x * z - b_x * v - q_x * v * abs(v)
+        return f - k_stop * (z - np.sign(z) * stop) if abs(z) > stop else f
+
+    def dc_side(scheme_factor: float, v_cap: float, r: float) -> tuple[float, float]:
+        """``i_dc = y V - j`` of the load for the midpoint (2) or backward Euler (1) step."""
+        y_dc, j_dc = 1.0 / r, 0.0
+        if load_kind != LOAD_RESISTIVE:
+            y_dc += scheme_factor * cap / dt
+            j_dc += scheme_factor * cap * v_cap / dt
+        if load_kind == LOAD_BATTERY:
+            j_dc += source / r
+        return y_dc, j_dc
+
+    z, v = y[0], y[1]
+    x = y[2:].copy()
+    i_now = elec[:3].copy()
+    v_cap, pattern = elec[3], int(elec[4])
+    row = record_start
+    for step in range(n_steps):
+        t = t_start + step * dt
+        r = resistance[step] if resistance.size > 1 else resistance[0]
+        i_old = i_now.copy()
+        if prescribed:
+            z_mid, v_mid = motion_z[2 * step + 1], motion_v[2 * step + 1]
+            z_end, v_end = motion_z[2 * step + 2], motion_v[2 * step + 2]
+        else:
+            f_pto = -damping * v + grad(z, gen) @ i_old
+            a0 = (excitation(t) - stiffness * z - ss_c @ x + f_pto + extra_force(z, v)) / inertia
+            z_mid, v_mid = z + dt / 2 * v + dt**2 / 8 * a0, v + dt / 2 * a0
+            z_end, v_end = z + dt * v + dt**2 / 2 * a0, v + dt * a0
+        p_load = 0.0
+        if generator:
+            emf = -grad(z_mid, gen) * v_mid
+            l_eff = 2 * inductance / dt
+            b = emf + l_eff * i_old
+            if pto_kind == PTO_AC:
+                i_use = (b - b.mean()) / (l_eff + r_stator + r_cable + ac_factor * r)
+                i_now = 2 * i_use - i_old
+                p_load = ac_factor * r * np.sum(i_use**2)
+            else:
+                g = 1.0 / (l_eff + r_stator + r_cable + r_on)
+                new_pattern, sol = bridge_step(b, g, v_f, *dc_side(2.0, v_cap, r), pattern)
+                i_trial = 2 * sol[:3] - i_old
+                sign = PATTERN_SIGN[new_pattern]
+                switching = (
+                    new_pattern != pattern
+                    or np.any(sign * i_trial < 0)
+                    or np.any((sign == 0) & (i_trial != 0))
+                )
+                if switching:
+                    emf = -grad(z_end, gen) * v_end
+                    l_eff = inductance / dt
+                    b = emf + l_eff * i_old
+                    g = 1.0 / (l_eff + r_stator + r_cable + r_on)
+                    new_pattern, sol = bridge_step(b, g, v_f, *dc_side(1.0, v_cap, r), new_pattern)
+                    i_now = sol[:3].copy()
+                    if load_kind != LOAD_RESISTIVE:
+                        v_cap = sol[3]
+                else:
+                    i_now = i_trial
+                    if load_kind != LOAD_RESISTIVE:
+                        v_cap = 2 * sol[3] - v_cap
+                pattern = new_pattern
+                i_use, v_step = sol[:3], sol[3]
+                p_load = v_step * (v_step - (source if load_kind == LOAD_BATTERY else 0.0)) / r
+                sign = PATTERN_SIGN[pattern]
+                work[7] += dt * np.sum(np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2))
+            work[4] += dt * emf @ i_use
+            work[5] += dt * r_stator * np.sum(i_use**2)
+            work[6] += dt * r_cable * np.sum(i_use**2)
+            work[8] += dt * p_load
+
+        def current(theta, i_old=i_old, i_now=i_now):
+            return i_old + theta * (i_now - i_old)
+
+        if prescribed:
+            zs, vs = motion_z[2 * step : 2 * step + 3], motion_v[2 * step : 2 * step + 3]
+            powers = [
+                -(-damping * vs[s] + grad(zs[s], gen) @ current(s / 2)) * vs[s] for s in range(3)
+            ]
+            work[2] += dt / 6 * (powers[0] + 4 * powers[1] + powers[2])
+            z, v = zs[2], vs[2]
+        else:
+
+            def rates(tau, theta, state, t=t):
+                zs, vs, xs = state[0], state[1], state[2:]
+                f_e = excitation(t + tau)
+                f_rad = ss_c @ xs
+                f_pto = -damping * vs + grad(zs, gen) @ current(theta)
+                f_x = extra_force(zs, vs)
+                accel = (f_e - stiffness * zs - f_rad + f_pto + f_x) / inertia
+                derivative = np.concatenate([[vs, accel], a_matrix @ xs + ss_b * vs])
+                return derivative, np.array([f_e * vs, f_rad * vs, -f_pto * vs, f_x * vs])
+
+            state = np.concatenate([[z, v], x])
+            k1, p1 = rates(0.0, 0.0, state)
+            k2, p2 = rates(dt / 2, 0.5, state + dt / 2 * k1)
+            k3, p3 = rates(dt / 2, 0.5, state + dt / 2 * k2)
+            k4, p4 = rates(dt, 1.0, state + dt * k3)
+            state = state + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            work[:4] += dt / 6 * (p1 + 2 * p2 + 2 * p3 + p4)
+            z, v, x = state[0], state[1], state[2:]
+        if (step + 1) % record_every == 0:
+            g_end = grad(z, gen)
+            v_dc = i_dc = 0.0
+            if pto_kind == PTO_RECTIFIER:
+                i_dc = float(np.sum(i_now[PATTERN_SIGN[pattern] == 1]))
+                if load_kind == LOAD_RESISTIVE:
+                    v_dc = r * i_dc
+                    p_load = v_dc * i_dc
+                else:
+                    v_dc = v_cap
+                    p_load = v_cap * (v_cap - (source if load_kind == LOAD_BATTERY else 0.0)) / r
+            elif pto_kind == PTO_AC:
+                p_load = ac_factor * r * np.sum(i_now**2)
+            out_state[row] = [
+                z, v, -damping * v + g_end @ i_now, *i_now, *(-g_end * v), v_dc, i_dc, r, p_load,
+            ]  # fmt: skip
+            out_work[row] = work
+            row += 1
+    y[0], y[1], y[2:] = z, v, x
+    elec[:3], elec[3], elec[4] = i_now, v_cap, pattern
