@@ -1,16 +1,18 @@
-"""Speed of the heave kernel: simulated 1 ms steps per second on one core.
+"""Speed of the wave-to-wire kernel: simulated 1 ms steps per second on one core.
 
-Runs, in one process and on one core:
+Runs, in one process and on one core, 600 s of irregular sea (Hs 0.8 m, Tp 7.85 s):
 
 - a bare numba RK4 loop of a heave equation with a 4th-order radiation state space and a
   single cosine force (the reference: the least a kernel of this model can do);
-- the package's heave kernel (:func:`wec_gym.physics.kernel.heave_run`) on the shipped
-  hydrodynamics, irregular waves, recording every step;
-- wave synthesis of the same record (components, Hermite tables).
+- ``simulate()`` with the mechanics-only path (linear damper PTO);
+- ``simulate()`` with the coupled generator, cable, diode bridge and Load A;
+- wave synthesis of the same record (components and Hermite tables).
 
-JIT compile time is excluded (each kernel runs once before it is timed). Usage::
+Each timing is the best of three after a warm-up run, so JIT compilation is excluded;
+``simulate()`` is timed end to end (wave tables, radiation model from cache, recording
+every 10 ms). Usage::
 
-    python benchmarks/bench_kernel.py [--duration 3600]
+    python benchmarks/bench_kernel.py [--duration 600]
 """
 
 from __future__ import annotations
@@ -21,12 +23,12 @@ import time
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numba as nb
 import numpy as np
 
 import wec_gym as wg
-from wec_gym.physics.kernel import N_WORK, heave_run
 from wec_gym.physics.signals import HermiteTable
 
 
@@ -82,67 +84,49 @@ def main() -> None:
     args = parser.parse_args()
     dt = 1e-3
     n_steps = round(args.duration / dt)
-    config = (
-        wg.WECConfig(hydro=wg.HydroData.from_netcdf(os.environ["WEC_HYDRO"]))
-        if "WEC_HYDRO" in os.environ
-        else wg.WECConfig.paper()
-    )
-    hydro = config.hydro
+    coupled = wg.WECConfig.paper()  # generator, cable, bridge, Load A 3 ohm
+    damper = coupled.with_pto(wg.LinearDamperPTO(c=4.0e4))
+    hydro = coupled.hydro
     ss = hydro.radiation_state_space
-    stiffness = config.buoy.hydrostatic_stiffness
+    stiffness = coupled.buoy.hydrostatic_stiffness
     wave = wg.IrregularWave(Hs=0.8, Tp=2 * np.pi / 0.8, seed=1)
 
     def synthesise():
         comps = wave.components()
         amp = hydro.excitation_at(comps.omega) * comps.complex_amplitude
-        HermiteTable.from_harmonics(comps.omega, amp, args.duration + dt, 2 * wave.Tp)
-        return HermiteTable.from_harmonics(comps.omega, amp, args.duration + dt, 2 * wave.Tp)
+        HermiteTable.from_harmonics(comps.omega, comps.complex_amplitude, args.duration + dt)
+        return HermiteTable.from_harmonics(comps.omega, amp, args.duration + dt)
 
-    table = synthesise()
-    # reference with a 4th-order state space, as the bare loop quoted for this machine
     a4 = np.diag([-0.5, -1.0, -2.0, -3.0])
-    b4 = np.ones(4)
-    c4 = np.full(4, 1e3)
-    bare_rk4(10, dt, config.inertia, stiffness, 4e4, a4, b4, c4, 1e4, 0.8)
-    bare_rk4(10, dt, config.inertia, stiffness, 4e4, ss.A, ss.B, ss.C, 1e4, 0.8)
+    b4, c4 = np.ones(4), np.full(4, 1e3)
 
-    n_rec = n_steps + 1
-    out_state = np.zeros((n_rec, 3))
-    out_work = np.zeros((n_rec, N_WORK))
+    def bare():
+        bare_rk4(n_steps, dt, coupled.inertia, stiffness, 4e4, a4, b4, c4, 1e4, 0.8)
 
-    def kernel():
-        y = np.zeros(2 + ss.order)
-        work = np.zeros(N_WORK)
-        heave_run(y, work, 0.0, dt, n_steps, 1, 1, config.inertia, stiffness, ss.bands, ss.B, ss.C,
-                  4e4, np.zeros(3), table.t0, table.h, table.value, table.slope, out_state,
-                  out_work)  # fmt: skip
+    def run(config):
+        return lambda: wg.simulate(config, wave, args.duration, dt, record_dt=0.01)
 
-    heave_run(np.zeros(2 + ss.order), np.zeros(N_WORK), 0.0, dt, 10, 1, 1, config.inertia,
-              stiffness, ss.A, ss.B, ss.C, 4e4, np.zeros(3), table.t0, table.h, table.value,
-              table.slope, out_state, out_work)  # fmt: skip
-
-    t_bare4 = best_of(
-        lambda: bare_rk4(n_steps, dt, config.inertia, stiffness, 4e4, a4, b4, c4, 1e4, 0.8)
-    )
-    t_bare = best_of(
-        lambda: bare_rk4(n_steps, dt, config.inertia, stiffness, 4e4, ss.A, ss.B, ss.C, 1e4, 0.8)
-    )
-    t_kernel = best_of(kernel)
-    t_synth = best_of(synthesise)
+    timings = {}
+    for name, fn in [
+        ("bare numba RK4, order-4 radiation", bare),
+        (f"simulate(), damper, order-{ss.order} radiation", run(damper)),
+        ("simulate(), generator + bridge + Load A", run(coupled)),
+        ("wave synthesis of the record", synthesise),
+    ]:
+        fn()  # warm-up: JIT compile and caches
+        timings[name] = best_of(fn)
     print(f"{args.duration:g} s of sea at dt = 1 ms ({n_steps:,} steps), one core")
     print(f"radiation state space: order {ss.order}, fit error {ss.fit_error:.3%}")
-    rows = [
-        ("bare numba RK4, order-4 radiation", t_bare4),
-        (f"bare numba RK4, order-{ss.order} radiation", t_bare),
-        ("wec_gym heave kernel (recording)", t_kernel),
-    ]
-    for name, t in rows:
+    for name, t in list(timings.items())[:3]:
         print(
-            f"  {name:<38s} {n_steps / t / 1e6:7.2f} M steps/s  {args.duration / t:9,.0f} x real time"
+            f"  {name:<44s} {n_steps / t / 1e6:6.2f} M steps/s  {args.duration / t:8,.0f} x real time"
         )
-    print(f"  kernel / bare order-4 reference:       {t_bare4 / t_kernel:.2f}")
-    print(f"  wave synthesis of the record:          {t_synth * 1e3:7.1f} ms "
-          f"({t_synth / t_kernel:.1%} of the simulation)")  # fmt: skip
+    t_ref, t_mech, t_coupled, t_synth = timings.values()
+    print(f"  mechanics-only / bare reference:             {t_ref / t_mech:6.2f}")
+    print(f"  coupled / mechanics-only:                    {t_mech / t_coupled:6.2f}")
+    print(
+        f"  wave synthesis: {t_synth * 1e3:.1f} ms = {t_synth / t_mech:.1%} of the mechanics-only run"
+    )
 
 
 if __name__ == "__main__":

@@ -38,3 +38,31 @@ def test_bad_values_are_reported(capsys):
     assert "must be a finite number > 0" in capsys.readouterr().err
     assert main(["simulate", "--duration", "10", "--record-dt", "0.0015", "--no-progress"]) == 2
     assert "record_dt" in capsys.readouterr().err
+
+
+def test_reproduce_writes_page_and_figures(tmp_path, capsys):
+    code = main(["reproduce", "--output-dir", str(tmp_path), "--duration", "40",
+                 "--irregular-duration", "150", "--no-progress"])  # fmt: skip
+    assert code == 0
+    page = (tmp_path / "seed_reproduction.md").read_text()
+    table = [
+        line
+        for line in page.splitlines()
+        if line.startswith("| A |") or line.startswith("| B |") or line.startswith("| C |")
+    ]
+    assert len(table) == 10
+    for name in (
+        "seed_table1",
+        "seed_load_sweep",
+        "seed_irregular_motion",
+        "seed_irregular_power",
+    ):
+        assert (tmp_path / "figures" / f"{name}.png").stat().st_size > 10_000
+    assert "passive linear damper" in page
+
+
+def test_simulate_with_each_load(tmp_path, capsys):
+    for load in ("A", "B", "C", "ac"):
+        assert main(["simulate", "--load", load, "--duration", "20", "--no-progress"]) == 0
+        assert "mean load" in capsys.readouterr().out
+    assert main(["simulate", "--pto", "damper", "--duration", "20", "--no-progress"]) == 0

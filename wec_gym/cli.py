@@ -83,6 +83,17 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--output", type=Path, default=None, help="time series file (.nc or .csv)")
     out.add_argument("--plot", type=Path, default=None, help="PNG of the time series")
     out.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+    rep = sub.add_parser(
+        "reproduce",
+        help="run the seed study's cases and write docs/seed_reproduction.md with figures",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    rep.add_argument("--output-dir", type=Path, default=Path("docs"), help="folder of the page")
+    rep.add_argument("--duration", type=_positive, default=300.0, help="regular-wave run [s]")
+    rep.add_argument("--irregular-duration", type=_positive, default=1200.0,
+                     help="irregular-wave run [s]")  # fmt: skip
+    rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return parser
 
 
@@ -167,6 +178,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "simulate":
             return _simulate(args)
+        if args.command == "reproduce":
+            from .reproduction import reproduce_seed_study
+
+            page = reproduce_seed_study(
+                args.output_dir, args.duration, args.irregular_duration, not args.no_progress
+            )
+            print(f"seed-study reproduction written to {page}")
+            return 0
     except ValueError as error:
         print(f"wec-gym: error: {error}", file=sys.stderr)
         return 2

@@ -150,17 +150,11 @@ def active_length(z, stator_length, translator_length):  # pragma: no cover - ji
 
 
 @nb.njit(cache=True, inline="always")
-def flux_linkage_gradient(z, params, out):  # pragma: no cover - jit
-    """``d lambda_k / dz`` [Wb/m] of the three phases into ``out``; returns nothing.
-
-    ``params`` as :meth:`LinearGenerator.kernel_parameters`.
-    """
-    amplitude, wavenumber, theta0 = params[0], params[1], params[2]
+def _gradient_from_phase(s0, c0, z, params, out):  # pragma: no cover - jit
+    """Phase gradients from ``sin`` and ``cos`` of the electrical angle of phase 0."""
+    amplitude, wavenumber = params[0], params[1]
     act, act_slope = active_length(z, params[3], params[4])
-    phase = wavenumber * z + theta0
-    s0 = np.sin(phase)
-    c0 = np.cos(phase)
-    # rotate by -2 pi / 3 and -4 pi / 3: sin(p - a) = s cos a - c sin a
+    # phases k = 1, 2 lag by 2 pi / 3 and 4 pi / 3: sin(p - a) = s cos a - c sin a
     half_root3 = 0.8660254037844386
     s1 = -0.5 * s0 - half_root3 * c0
     c1 = -0.5 * c0 + half_root3 * s0
@@ -169,6 +163,37 @@ def flux_linkage_gradient(z, params, out):  # pragma: no cover - jit
     out[0] = amplitude * (act_slope * s0 + act * wavenumber * c0)
     out[1] = amplitude * (act_slope * s1 + act * wavenumber * c1)
     out[2] = amplitude * (act_slope * s2 + act * wavenumber * c2)
+
+
+@nb.njit(cache=True, inline="always")
+def flux_linkage_gradient(z, params, out):  # pragma: no cover - jit
+    """``d lambda_k / dz`` [Wb/m] of the three phases into ``out``; returns nothing.
+
+    ``params`` as :meth:`LinearGenerator.kernel_parameters`.
+    """
+    phase = params[1] * z + params[2]
+    _gradient_from_phase(np.sin(phase), np.cos(phase), z, params, out)
+
+
+@nb.njit(cache=True, inline="always")
+def flux_linkage_gradient_near(z, z_ref, s_ref, c_ref, params, out):  # pragma: no cover - jit
+    """As :func:`flux_linkage_gradient`, rotating a known ``(sin, cos)`` at ``z_ref``.
+
+    Within a time step the electrical angle moves by ``delta = 2 pi dz / lambda_pm``, a
+    few hundredths of a radian; ``sin delta`` and ``cos delta`` by their Taylor series
+    to ``delta^10`` are exact to round-off for ``|delta| <= 0.25`` and cost a fraction of
+    a ``sin``/``cos`` call. Larger moves fall back to the direct evaluation.
+    """
+    d = params[1] * (z - z_ref)
+    if abs(d) > 0.25:
+        flux_linkage_gradient(z, params, out)
+        return
+    d2 = d * d
+    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+    cd = 1.0 - d2 / 2.0 * (
+        1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0)))
+    )
+    _gradient_from_phase(s_ref * cd + c_ref * sd, c_ref * cd - s_ref * sd, z, params, out)
 
 
 def flux_linkage(generator: LinearGenerator, z: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -34,7 +34,7 @@ import numba as nb
 import numpy as np
 
 from .circuit import PATTERN_SIGN, solve_bridge
-from .generator import flux_linkage_gradient
+from .generator import flux_linkage_gradient, flux_linkage_gradient_near
 from .signals import hermite_read
 
 __all__ = [
@@ -159,6 +159,8 @@ def wave_to_wire_run(
     row = record_start
     w6 = dt / 6.0
     r_load = resistance[0]
+    phase0 = gen[1] * z + gen[2]
+    s_ref, c_ref = np.sin(phase0), np.cos(phase0)  # electrical angle at the step start
     if generator:
         flux_linkage_gradient(z, gen, grad0)
     for step in range(n_steps):
@@ -175,19 +177,21 @@ def wave_to_wire_run(
         if prescribed:
             z_mid, v_mid = motion_z[2 * step + 1], motion_v[2 * step + 1]
             z_end, v_end = motion_z[2 * step + 2], motion_v[2 * step + 2]
-        else:
+        elif generator:
             f_rad0 = 0.0
             for i in range(n):
                 f_rad0 += ss_c[i] * x[i]
             a0 = (f0 - stiffness * z - f_rad0 + f_pto0 + _extra_force(z, v, mech)) / inertia
             z_mid, v_mid = z + 0.5 * dt * v + 0.125 * dt * dt * a0, v + 0.5 * dt * a0
             z_end, v_end = z + dt * v + 0.5 * dt * dt * a0, v + dt * a0
+        else:
+            z_mid = v_mid = z_end = v_end = 0.0  # no circuit to drive
         # -- circuit: implicit midpoint, backward Euler on switching steps
         v_dc = 0.0
         i_dc = 0.0
         p_load = 0.0
         if generator:
-            flux_linkage_gradient(z_mid, gen, grad)
+            flux_linkage_gradient_near(z_mid, z, s_ref, c_ref, gen, grad)
             for k in range(3):
                 emf[k] = -grad[k] * v_mid
             l_eff = 2.0 * inductance / dt
@@ -222,7 +226,7 @@ def wave_to_wire_run(
                         switching = True
                 if switching:
                     # backward Euler with the EMF at the end of the step
-                    flux_linkage_gradient(z_end, gen, grad)
+                    flux_linkage_gradient_near(z_end, z, s_ref, c_ref, gen, grad)
                     l_eff = inductance / dt
                     for k in range(3):
                         emf[k] = -grad[k] * v_end
@@ -304,7 +308,7 @@ def wave_to_wire_run(
                 f_pto = -damping * vs
                 if generator:
                     if s > 0:
-                        flux_linkage_gradient(zs, gen, grad)
+                        flux_linkage_gradient_near(zs, z, s_ref, c_ref, gen, grad)
                     else:
                         for k in range(3):
                             grad[k] = grad0[k]
@@ -326,7 +330,10 @@ def wave_to_wire_run(
                     rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k]
                 )
         if generator:
-            flux_linkage_gradient(z, gen, grad0)
+            # the new step's reference angle: exact, so that round-off cannot accumulate
+            phase0 = gen[1] * z + gen[2]
+            s_ref, c_ref = np.sin(phase0), np.cos(phase0)
+            flux_linkage_gradient_near(z, z, s_ref, c_ref, gen, grad0)
         if (step + 1) % record_every == 0:
             f_pto = -damping * v
             if generator:
