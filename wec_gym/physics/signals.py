@@ -14,6 +14,7 @@ contributes ``Re(c * exp(+i omega t))``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numba as nb
@@ -203,8 +204,9 @@ class HermiteTable:
         t_end: float,
         ramp_duration: float = 0.0,
         t0: float = 0.0,
+        envelope: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None,
     ) -> HermiteTable:
-        """Tabulate a (ramped) sum of harmonics over ``[t0, t_end]``.
+        """Tabulate a sum of harmonics, times an envelope, over ``[t0, t_end]``.
 
         Parameters
         ----------
@@ -215,17 +217,21 @@ class HermiteTable:
         t_end : float
             Last time the table must cover [s].
         ramp_duration : float
-            Duration of the cosine ramp starting at ``t = 0`` [s].
+            Duration of the cosine ramp starting at ``t = 0`` [s] (ignored when
+            ``envelope`` is given).
         t0 : float
             First node [s].
+        envelope : callable, optional
+            ``envelope(t) -> (g, dg/dt)`` multiplying the signal [-, 1/s]; default the
+            cosine ramp.
         """
         w = np.asarray(omega, dtype=float)
         h = table_step(float(np.max(w)) if w.size else 1.0)
         n = int(np.ceil((t_end - t0) / h)) + 2
         value, slope = tabulate_harmonics(w, amplitude, t0, h, n)
-        if ramp_duration > 0.0:
-            ramp, rate = cosine_ramp(t0 + h * np.arange(n), ramp_duration)
-            value, slope = ramp * value, ramp * slope + rate * value
+        t: FloatArray = t0 + h * np.arange(n, dtype=np.float64)
+        g, rate = cosine_ramp(t, ramp_duration) if envelope is None else envelope(t)
+        value, slope = g * value, g * slope + rate * value
         return cls(t0=float(t0), h=float(h), value=value, slope=slope)
 
     @property

@@ -33,10 +33,10 @@ from .kernel import (
 )
 from .kernel_reference import wave_to_wire_run_reference
 from .radiation import RadiationStateSpace, fit_radiation_state_space, impulse_response
-from .signals import HermiteTable
+from .signals import HermiteTable, cosine_ramp
 from .waves import Wave, WaveComponents
 
-__all__ = ["PrescribedMotion", "SimulationResult", "simulate"]
+__all__ = ["PrescribedMotion", "SimulationResult", "Simulator", "simulate"]
 
 FloatArray = NDArray[np.float64]
 Schedule = float | ArrayLike | Callable[[FloatArray], ArrayLike]
@@ -430,6 +430,206 @@ def _radiation_model(config: WECConfig) -> RadiationStateSpace:
     )
 
 
+class Simulator:
+    """The wave-to-wire model held at one instant and advanced step by step.
+
+    ``simulate()`` runs one of these from start to end; the Gymnasium environment holds
+    one per episode and advances it one control interval at a time. Wave signals are
+    tabulated ahead (``horizon``) and extended when the simulation runs past them.
+
+    Parameters
+    ----------
+    config : WECConfig
+        The converter.
+    wave : Wave, PrescribedMotion or None
+        Incident wave, prescribed translator motion, or ``None`` for calm water.
+    dt : float
+        Fixed integration step [s].
+    horizon : float
+        Time up to which the wave is tabulated at first [s].
+    ramp_duration : float, optional
+        Cosine ramp of the wave at the start [s]; default two peak periods.
+    rng : numpy.random.Generator, optional
+        Source of the wave's random phases (overrides the wave's seed).
+    amplitude_rate : float
+        Relative change of the wave amplitude per second [1/s]: the sea state drifts as
+        ``(1 + amplitude_rate t)`` times the drawn realisation (clipped at 0).
+    initial_position, initial_velocity : float
+        State at ``t = 0`` [m, m/s].
+    backend : {"numba", "python"}
+        Compiled kernel or its plain-Python twin.
+    """
+
+    def __init__(
+        self,
+        config: WECConfig,
+        wave: Wave | PrescribedMotion | None,
+        dt: float = 1e-3,
+        *,
+        horizon: float = 600.0,
+        ramp_duration: float | None = None,
+        rng: np.random.Generator | None = None,
+        amplitude_rate: float = 0.0,
+        initial_position: float = 0.0,
+        initial_velocity: float = 0.0,
+        backend: Literal["numba", "python"] = "numba",
+    ) -> None:
+        _check_step(max(horizon, dt), dt, None)
+        if backend not in ("numba", "python"):
+            raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
+        for name, value in (
+            ("initial_position", initial_position),
+            ("initial_velocity", initial_velocity),
+            ("amplitude_rate", amplitude_rate),
+        ):
+            if not np.isfinite(value):
+                raise ValueError(f"{name} must be finite; got {value!r}")
+        self.config = config
+        self.dt = float(dt)
+        self.motion = wave if isinstance(wave, PrescribedMotion) else None
+        if isinstance(wave, Wave):
+            components = wave.components(rng)
+            ramp = 2.0 * wave.peak_period if ramp_duration is None else float(ramp_duration)
+            if not (np.isfinite(ramp) and ramp >= 0.0):
+                raise ValueError(f"ramp_duration must be >= 0 s; got {ramp_duration!r}")
+            force = config.hydro.excitation_at(components.omega) * components.complex_amplitude
+        else:
+            components = WaveComponents(np.array([1.0]), np.array([0.0]), np.array([0.0]))
+            ramp, force = 0.0, np.zeros(1, dtype=complex)
+        self.components = components
+        self.ramp_duration = ramp
+        self.amplitude_rate = float(amplitude_rate)
+        self._force_amplitude = force
+        self._tabulate(0.0, max(horizon, dt) + dt)
+        self.pto = _KernelPTO.from_config(config)
+        self.mech = _mechanical_parameters(config, self.pto.damping)
+        self.radiation = _radiation_model(config)
+        self.kernel = wave_to_wire_run if backend == "numba" else wave_to_wire_run_reference
+        self.step_index = 0
+        self.y = np.zeros(2 + self.radiation.order)
+        self.elec = np.zeros(N_ELEC)
+        self.elec[3] = self.pto.initial_dc_voltage  # a battery load starts charged to E
+        self.work = np.zeros(N_WORK)
+        self._last_state = np.zeros((1, N_SERIES))
+        self._last_work = np.zeros((1, N_WORK))
+        if self.motion is not None:
+            initial_position = float(self.motion.position(np.zeros(1))[0])
+            initial_velocity = float(self.motion.velocity(np.zeros(1))[0])
+        self.y[0], self.y[1] = initial_position, initial_velocity
+        self._last_state[0, :2] = initial_position, initial_velocity
+        self._last_state[0, 2] = -self.pto.damping * initial_velocity
+        self._last_state[0, 9] = self.pto.initial_dc_voltage
+
+    # ---------------------------------------------------------------- wave tables
+    def _envelope(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        ramp, rate = cosine_ramp(t, self.ramp_duration)
+        drift = np.maximum(1.0 + self.amplitude_rate * t, 0.0)
+        drift_rate = np.where(drift > 0.0, self.amplitude_rate, 0.0)
+        return ramp * drift, rate * drift + ramp * drift_rate
+
+    def _tabulate(self, t0: float, t_end: float) -> None:
+        omega = self.components.omega
+        self.excitation = HermiteTable.from_harmonics(
+            omega, self._force_amplitude, t_end, envelope=self._envelope, t0=t0
+        )
+        self.elevation = HermiteTable.from_harmonics(
+            omega, self.components.complex_amplitude, t_end, envelope=self._envelope, t0=t0
+        )
+
+    @property
+    def time(self) -> float:
+        """Current time [s]."""
+        return self.step_index * self.dt
+
+    def state(self) -> dict[str, float]:
+        """The last recorded values of :data:`SERIES` and the current wave elevation."""
+        values = {name: float(self._last_state[0, k]) for k, name in enumerate(SERIES)}
+        values["eta"] = float(self.elevation(self.time))
+        return values
+
+    # ---------------------------------------------------------------- stepping
+    def advance(
+        self,
+        n_steps: int,
+        resistance: FloatArray,
+        *,
+        record_every: int | None = None,
+        out_state: FloatArray | None = None,
+        out_work: FloatArray | None = None,
+        record_start: int = 0,
+    ) -> None:
+        """Advance ``n_steps`` steps of ``dt`` holding or scheduling the load resistance.
+
+        Parameters
+        ----------
+        n_steps : int
+            Steps to take.
+        resistance : ndarray, shape (1,) or (n_steps,)
+            Load resistance [ohm], one value or one per step (validated by the caller).
+        record_every, out_state, out_work, record_start
+            Where to record (see :func:`wave_to_wire_run`); by default only the state after
+            the last step is kept (:meth:`state`, :attr:`work`).
+        """
+        t = self.time
+        t_end = t + n_steps * self.dt
+        if t_end + self.dt > self.excitation.t_end:
+            self._tabulate(t, t_end + max(600.0, 10 * n_steps * self.dt))
+        if out_state is None or out_work is None:
+            record_every, out_state, out_work, record_start = (
+                n_steps, self._last_state, self._last_work, 0
+            )  # fmt: skip
+        elif record_every is None:
+            raise ValueError("record_every is needed with out_state and out_work")
+        if self.motion is not None:
+            half = t + 0.5 * self.dt * np.arange(2 * n_steps + 1, dtype=float)
+            motion_z = np.ascontiguousarray(self.motion.position(half), dtype=float)
+            motion_v = np.ascontiguousarray(self.motion.velocity(half), dtype=float)
+            if not (np.all(np.isfinite(motion_z)) and np.all(np.isfinite(motion_v))):
+                raise ValueError("the prescribed motion returned non-finite values")
+        else:
+            motion_z = motion_v = _EMPTY
+        pto, ss, exc = self.pto, self.radiation, self.excitation
+        self.kernel(
+            self.y, self.elec, self.work, t, self.dt, n_steps, record_every, record_start,
+            self.mech, ss.bands, ss.B, ss.C, exc.t0, exc.h, exc.value, exc.slope,
+            motion_z, motion_v, pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load,
+            resistance, out_state, out_work,
+        )  # fmt: skip
+        self.step_index += n_steps
+        if not (
+            np.isfinite(self.y[1]) and np.isfinite(self.elec[3]) and np.isfinite(self.work[0])
+        ):
+            raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
+        if out_state is not self._last_state:
+            self._last_state[0] = out_state[record_start + n_steps // record_every - 1]
+
+
+_EMPTY = np.zeros(0)
+
+
+def _mechanical_parameters(config: WECConfig, damping: float) -> FloatArray:
+    """The kernel's ``mech`` array (see :data:`N_MECH`)."""
+    extra = config.extra_force
+    stop, stop_stiffness = np.inf, 0.0
+    if isinstance(config.pto, GeneratorPTO) and config.pto.generator.end_stop_position is not None:
+        stop = config.pto.generator.end_stop_position
+        stop_stiffness = config.pto.generator.end_stop_stiffness
+    mech = np.array(
+        [
+            config.inertia,
+            config.buoy.hydrostatic_stiffness,
+            0.0 if extra is None else extra.stiffness,
+            0.0 if extra is None else extra.damping,
+            0.0 if extra is None else extra.quadratic_drag,
+            stop,
+            stop_stiffness,
+            damping,
+        ]
+    )
+    assert mech.size == N_MECH
+    return mech
+
+
 def simulate(
     config: WECConfig,
     wave: Wave | PrescribedMotion | None,
@@ -484,120 +684,59 @@ def simulate(
     record_every = _check_step(duration, dt, record_dt)
     if radiation not in ("state-space", "convolution"):
         raise ValueError(f"radiation must be 'state-space' or 'convolution'; got {radiation!r}")
-    if backend not in ("numba", "python"):
-        raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
-    for name, value in (
-        ("initial_position", initial_position),
-        ("initial_velocity", initial_velocity),
-    ):
-        if not np.isfinite(value):
-            raise ValueError(f"{name} must be finite; got {value!r}")
     n_steps = round(duration / dt)
     t_end = n_steps * dt
-    hydro = config.hydro
-    motion = wave if isinstance(wave, PrescribedMotion) else None
-    if isinstance(wave, Wave):
-        components = wave.components(rng)
-        ramp = 2.0 * wave.peak_period if ramp_duration is None else float(ramp_duration)
-        if not (np.isfinite(ramp) and ramp >= 0.0):
-            raise ValueError(f"ramp_duration must be >= 0 s; got {ramp_duration!r}")
-        force_amplitude = hydro.excitation_at(components.omega) * components.complex_amplitude
-    else:
-        components = WaveComponents(np.array([1.0]), np.array([0.0]), np.array([0.0]))
-        ramp = 0.0
-        force_amplitude = np.zeros(1, dtype=complex)
-    excitation = HermiteTable.from_harmonics(components.omega, force_amplitude, t_end + dt, ramp)
-    elevation = HermiteTable.from_harmonics(
-        components.omega, components.complex_amplitude, t_end + dt, ramp
-    )
     r_schedule = _resistance_schedule(resistance, config, n_steps, dt)
-    pto = _KernelPTO.from_config(config)
-    extra = config.extra_force
-    stop = np.inf
-    stop_stiffness = 0.0
-    if isinstance(config.pto, GeneratorPTO) and config.pto.generator.end_stop_position is not None:
-        stop = config.pto.generator.end_stop_position
-        stop_stiffness = config.pto.generator.end_stop_stiffness
-    mech = np.array(
-        [
-            config.inertia,
-            config.buoy.hydrostatic_stiffness,
-            0.0 if extra is None else extra.stiffness,
-            0.0 if extra is None else extra.damping,
-            0.0 if extra is None else extra.quadratic_drag,
-            stop,
-            stop_stiffness,
-            pto.damping,
-        ]
-    )
-    assert mech.size == N_MECH
+    sim = Simulator(
+        config, wave, dt, horizon=t_end + dt, ramp_duration=ramp_duration, rng=rng,
+        initial_position=initial_position, initial_velocity=initial_velocity, backend=backend,
+    )  # fmt: skip
     attrs: dict[str, object] = {
         "dt": dt,
         "duration": t_end,
         "radiation": radiation,
-        "ramp_duration": ramp,
+        "ramp_duration": sim.ramp_duration,
         "pto": repr(config.pto.load) if isinstance(config.pto, GeneratorPTO) else "damper",
-        "input": repr(wave) if motion is None else motion.description,
+        "input": repr(wave) if sim.motion is None else sim.motion.description,
     }
     n_rec = n_steps // record_every + 1
     out_state = np.zeros((n_rec, N_SERIES))
     out_work = np.zeros((n_rec, N_WORK))
-
+    out_state[0] = sim._last_state[0]
+    out_state[0, 11] = r_schedule[0]
     if radiation == "convolution":
-        if record_every != 1 or pto.pto_kind != PTO_DAMPER or motion is not None:
+        if record_every != 1 or sim.pto.pto_kind != PTO_DAMPER or sim.motion is not None:
             raise ValueError("the convolution path takes a damper PTO, waves and record_dt = dt")
-        irf = impulse_response(hydro, dt * np.arange(round(30.0 / dt)))
+        irf = impulse_response(config.hydro, dt * np.arange(round(30.0 / dt)))
+        exc = sim.excitation
         heave_run_convolution(
-            initial_position, initial_velocity, dt, n_steps, mech[0], mech[1], irf,
-            pto.damping, mech[2:5].copy(), excitation.t0, excitation.h, excitation.value,
-            excitation.slope, out_state, out_work,
+            initial_position, initial_velocity, dt, n_steps, sim.mech[0], sim.mech[1], irf,
+            sim.pto.damping, sim.mech[2:5].copy(), exc.t0, exc.h, exc.value, exc.slope,
+            out_state, out_work,
         )  # fmt: skip
     else:
-        ss = _radiation_model(config)
-        attrs.update(radiation_order=ss.order, radiation_fit_error=ss.fit_error)
-        if motion is not None:
-            half = 0.5 * dt * np.arange(2 * n_steps + 1, dtype=float)
-            motion_z = np.ascontiguousarray(motion.position(half), dtype=float)
-            motion_v = np.ascontiguousarray(motion.velocity(half), dtype=float)
-            if not (np.all(np.isfinite(motion_z)) and np.all(np.isfinite(motion_v))):
-                raise ValueError("the prescribed motion returned non-finite values")
-            initial_position, initial_velocity = float(motion_z[0]), float(motion_v[0])
-        else:
-            motion_z = motion_v = np.zeros(0)
-        y = np.zeros(2 + ss.order)
-        y[0], y[1] = initial_position, initial_velocity
-        elec = np.zeros(N_ELEC)
-        elec[3] = pto.initial_dc_voltage  # a battery load starts with its capacitor at E
-        work = np.zeros(N_WORK)
-        out_state[0, :2] = initial_position, initial_velocity
-        out_state[0, 2] = -pto.damping * initial_velocity
-        out_state[0, 9] = pto.initial_dc_voltage
-        out_state[0, 11] = r_schedule[0]
-        run = wave_to_wire_run if backend == "numba" else wave_to_wire_run_reference
+        attrs.update(
+            radiation_order=sim.radiation.order, radiation_fit_error=sim.radiation.fit_error
+        )
         n_chunks = min(100, max(1, n_steps // 200_000)) if progress else 1
         chunk = math.ceil(n_steps / n_chunks / record_every) * record_every
         done = 0
         with tqdm(total=n_steps, disable=not progress, unit="step", unit_scale=True) as bar:
             while done < n_steps:
                 steps = min(chunk, n_steps - done)
-                sl = slice(2 * done, 2 * (done + steps) + 1)
-                run(
-                    y, elec, work, done * dt, dt, steps, record_every, 1 + done // record_every,
-                    mech, ss.bands, ss.B, ss.C, excitation.t0, excitation.h, excitation.value,
-                    excitation.slope, motion_z[sl], motion_v[sl], pto.pto_kind, pto.gen,
-                    pto.circ, pto.load_kind, pto.load,
+                sim.advance(
+                    steps,
                     r_schedule[done : done + steps] if r_schedule.size > 1 else r_schedule,
-                    out_state, out_work,
-                )  # fmt: skip
-                if not np.all(np.isfinite(y)):
-                    raise FloatingPointError(
-                        f"the simulation diverged before t = {(done + steps) * dt:g} s"
-                    )
+                    record_every=record_every,
+                    out_state=out_state,
+                    out_work=out_work,
+                    record_start=1 + done // record_every,
+                )
                 done += steps
                 bar.update(steps)
 
     time: FloatArray = np.arange(n_rec, dtype=np.float64) * (dt * record_every)
-    series = {"eta": elevation(time), "excitation_force": excitation(time)}
+    series = {"eta": sim.elevation(time), "excitation_force": sim.excitation(time)}
     series.update({name: out_state[:, k].copy() for k, name in enumerate(SERIES)})
     return SimulationResult(
         time=time,
@@ -605,7 +744,7 @@ def simulate(
         work={name: out_work[:, k].copy() for k, name in enumerate(WORK_TERMS)},
         inertia=config.inertia,
         stiffness=config.buoy.hydrostatic_stiffness,
-        phase_inductance=pto.inductance,
-        capacitance=pto.capacitance,
+        phase_inductance=sim.pto.inductance,
+        capacitance=sim.pto.capacitance,
         attrs=attrs,
     )
