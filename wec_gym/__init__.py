@@ -1,5 +1,7 @@
 """wec-gym: a validated wave-to-wire model of a point-absorber wave energy converter."""
 
+from . import envs  # registers wec_gym/WaveToWire-v0
+from .envs import SeaState, SeaStateDistribution, WaveToWireEnv
 from .physics import (
     ACResistiveLoad,
     BatteryLoad,
@@ -14,6 +16,7 @@ from .physics import (
     PrescribedMotion,
     RadiationConfig,
     RCLoad,
+    RealisedWave,
     RegularWave,
     ResistiveLoad,
     SeaCable,
@@ -38,11 +41,16 @@ __all__ = [
     "PrescribedMotion",
     "RCLoad",
     "RadiationConfig",
+    "RealisedWave",
     "RegularWave",
     "ResistiveLoad",
     "SeaCable",
+    "SeaState",
+    "SeaStateDistribution",
     "SimulationResult",
     "WECConfig",
+    "WaveToWireEnv",
     "__version__",
+    "envs",
     "simulate",
 ]

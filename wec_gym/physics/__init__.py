@@ -16,8 +16,8 @@ from .frequency_domain import HeaveResponse, heave_response, optimal_passive_dam
 from .generator import LinearGenerator, SeaCable
 from .hydro import HydroData, wavenumber
 from .radiation import RadiationStateSpace, fit_radiation_state_space, impulse_response
-from .simulator import PrescribedMotion, SimulationResult, simulate
-from .waves import IrregularWave, RegularWave, Wave, WaveComponents
+from .simulator import PrescribedMotion, SimulationResult, Simulator, simulate
+from .waves import IrregularWave, RealisedWave, RegularWave, Wave, WaveComponents
 
 __all__ = [
     "ACResistiveLoad",
@@ -35,10 +35,12 @@ __all__ = [
     "RCLoad",
     "RadiationConfig",
     "RadiationStateSpace",
+    "RealisedWave",
     "RegularWave",
     "ResistiveLoad",
     "SeaCable",
     "SimulationResult",
+    "Simulator",
     "WECConfig",
     "Wave",
     "WaveComponents",

@@ -84,11 +84,11 @@ def _extra_force(z, v, mech):  # pragma: no cover - jit
 
 @nb.njit(cache=True)
 def wave_to_wire_run(
-    y, elec, work, t_start, dt, n_steps, record_every, record_start,
+    y, elec, work, step0, dt, n_steps, record_every, record_start,
     mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,
     pto_kind, gen, circ, load_kind, load, resistance, out_state, out_work,
 ):  # fmt: skip  # pragma: no cover - compiled; the twin below is covered
-    """Advance the state in place by ``n_steps`` steps of ``dt`` from ``t_start``.
+    """Advance the state in place by ``n_steps`` steps of ``dt`` from ``step0 * dt``.
 
     Parameters
     ----------
@@ -98,8 +98,11 @@ def wave_to_wire_run(
         ``[i_0, i_1, i_2, V_c, pattern]`` [A, A, A, V, -].
     work : ndarray, shape (9,)
         Work integrals of :data:`WORK_TERMS` [J], accumulated.
-    t_start, dt : float
-        Time of the current state and step [s].
+    step0 : int
+        Index of the current step; the current time is ``step0 * dt`` [s], so that a run
+        split into several calls steps through exactly the same times.
+    dt : float
+        Step [s].
     n_steps, record_every, record_start : int
         Steps to take; record after every ``record_every``-th step into row
         ``record_start + j`` of the outputs.
@@ -112,7 +115,7 @@ def wave_to_wire_run(
     exc_t0, exc_h, exc_value, exc_slope
         Hermite table of the excitation force [s, s, N, N/s].
     motion_z, motion_v : ndarray, shape (2 n_steps + 1,) or (0,)
-        Prescribed position [m] and velocity [m/s] at ``t_start + j dt / 2``; empty for
+        Prescribed position [m] and velocity [m/s] at ``(step0 + j / 2) dt``; empty for
         free mechanics.
     pto_kind : int
         ``PTO_DAMPER``, ``PTO_RECTIFIER`` or ``PTO_AC``.
@@ -155,7 +158,7 @@ def wave_to_wire_run(
     pattern = int(elec[4])
     z = y[0]
     v = y[1]
-    f_next = hermite_read(exc_t0, exc_h, exc_value, exc_slope, t_start)
+    f_next = hermite_read(exc_t0, exc_h, exc_value, exc_slope, step0 * dt)
     row = record_start
     w6 = dt / 6.0
     r_load = resistance[0]
@@ -164,7 +167,7 @@ def wave_to_wire_run(
     if generator:
         flux_linkage_gradient(z, gen, grad0)
     for step in range(n_steps):
-        t = t_start + step * dt
+        t = (step0 + step) * dt
         if resistance.shape[0] > 1:
             r_load = resistance[step]
         for k in range(3):

@@ -79,7 +79,7 @@ def bridge_step(b, g, v_f, y_dc, j_dc, start):
 
 
 def wave_to_wire_run_reference(
-    y, elec, work, t_start, dt, n_steps, record_every, record_start,
+    y, elec, work, step0, dt, n_steps, record_every, record_start,
     mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,
     pto_kind, gen, circ, load_kind, load, resistance, out_state, out_work,
 ):  # fmt: skip
@@ -113,7 +113,7 @@ def wave_to_wire_run_reference(
     v_cap, pattern = elec[3], int(elec[4])
     row = record_start
     for step in range(n_steps):
-        t = t_start + step * dt
+        t = (step0 + step) * dt
         r = resistance[step] if resistance.size > 1 else resistance[0]
         i_old = i_now.copy()
         if prescribed:

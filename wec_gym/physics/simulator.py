@@ -504,6 +504,7 @@ class Simulator:
         self.pto = _KernelPTO.from_config(config)
         self.mech = _mechanical_parameters(config, self.pto.damping)
         self.radiation = _radiation_model(config)
+        self._pack_arguments()
         self.kernel = wave_to_wire_run if backend == "numba" else wave_to_wire_run_reference
         self.step_index = 0
         self.y = np.zeros(2 + self.radiation.order)
@@ -535,6 +536,14 @@ class Simulator:
         self.elevation = HermiteTable.from_harmonics(
             omega, self.components.complex_amplitude, t_end, envelope=self._envelope, t0=t0
         )
+        if hasattr(self, "radiation"):
+            self._pack_arguments()
+
+    def _pack_arguments(self) -> None:
+        """The kernel arguments that change only with the wave table."""
+        ss, exc, pto = self.radiation, self.excitation, self.pto
+        self._model_args = (self.mech, ss.bands, ss.B, ss.C, exc.t0, exc.h, exc.value, exc.slope)
+        self._pto_args = (pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load)
 
     @property
     def time(self) -> float:
@@ -570,10 +579,9 @@ class Simulator:
             Where to record (see :func:`wave_to_wire_run`); by default only the state after
             the last step is kept (:meth:`state`, :attr:`work`).
         """
-        t = self.time
-        t_end = t + n_steps * self.dt
+        t_end = (self.step_index + n_steps) * self.dt
         if t_end + self.dt > self.excitation.t_end:
-            self._tabulate(t, t_end + max(600.0, 10 * n_steps * self.dt))
+            self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
         if out_state is None or out_work is None:
             record_every, out_state, out_work, record_start = (
                 n_steps, self._last_state, self._last_work, 0
@@ -581,23 +589,23 @@ class Simulator:
         elif record_every is None:
             raise ValueError("record_every is needed with out_state and out_work")
         if self.motion is not None:
-            half = t + 0.5 * self.dt * np.arange(2 * n_steps + 1, dtype=float)
+            half = self.dt * (self.step_index + 0.5 * np.arange(2 * n_steps + 1, dtype=float))
             motion_z = np.ascontiguousarray(self.motion.position(half), dtype=float)
             motion_v = np.ascontiguousarray(self.motion.velocity(half), dtype=float)
             if not (np.all(np.isfinite(motion_z)) and np.all(np.isfinite(motion_v))):
                 raise ValueError("the prescribed motion returned non-finite values")
         else:
             motion_z = motion_v = _EMPTY
-        pto, ss, exc = self.pto, self.radiation, self.excitation
         self.kernel(
-            self.y, self.elec, self.work, t, self.dt, n_steps, record_every, record_start,
-            self.mech, ss.bands, ss.B, ss.C, exc.t0, exc.h, exc.value, exc.slope,
-            motion_z, motion_v, pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load,
-            resistance, out_state, out_work,
+            self.y, self.elec, self.work, self.step_index, self.dt, n_steps, record_every,
+            record_start, *self._model_args, motion_z, motion_v, *self._pto_args, resistance,
+            out_state, out_work,
         )  # fmt: skip
         self.step_index += n_steps
         if not (
-            np.isfinite(self.y[1]) and np.isfinite(self.elec[3]) and np.isfinite(self.work[0])
+            math.isfinite(self.y[1])
+            and math.isfinite(self.elec[3])
+            and math.isfinite(self.work[2])
         ):
             raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
         if out_state is not self._last_state:

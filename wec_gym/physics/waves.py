@@ -30,6 +30,7 @@ from .signals import harmonic_sum
 __all__ = [
     "SPECTRA",
     "IrregularWave",
+    "RealisedWave",
     "RegularWave",
     "Wave",
     "WaveComponents",
@@ -381,3 +382,31 @@ class IrregularWave(Wave):
         amplitude = np.sqrt(2.0 * self.spectral_density(omega) * d_omega)
         phase = rng.uniform(0.0, 2.0 * np.pi, n)
         return WaveComponents(omega=omega, amplitude=amplitude, phase=phase)
+
+
+@dataclass(frozen=True, eq=False)
+class RealisedWave(Wave):
+    """A fixed realisation: given components, returned as they are.
+
+    Replays exactly the waves of another run (for example one episode of the
+    environment) in :func:`~wec_gym.physics.simulator.simulate`.
+
+    Parameters
+    ----------
+    realisation : WaveComponents
+        The harmonic components [rad/s, m, rad].
+    period : float
+        Period of the dominant component [s] (sets the default ramp).
+    """
+
+    realisation: WaveComponents
+    period: float
+
+    @property
+    def peak_period(self) -> float:
+        """The given dominant period [s]."""
+        return self.period
+
+    def components(self, rng: np.random.Generator | None = None) -> WaveComponents:
+        """The stored components; ``rng`` is ignored."""
+        return self.realisation
