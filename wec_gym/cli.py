@@ -84,6 +84,52 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--plot", type=Path, default=None, help="PNG of the time series")
     out.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
+    opt = sub.add_parser(
+        "optimize",
+        help="golden-section search of the best constant load resistance for a sea state",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    _add_sea_state_arguments(opt)
+    _add_load_arguments(opt, with_resistance=False)
+    opt.add_argument(
+        "--duration", type=_positive, default=600.0, help="simulated time per evaluation [s]"
+    )
+    opt.add_argument("--seeds", type=int, nargs="+", default=[1], help="wave seeds averaged over")
+    opt.add_argument("--r-min", type=_positive, default=0.5, help="lowest resistance [ohm]")
+    opt.add_argument("--r-max", type=_positive, default=50.0, help="highest resistance [ohm]")
+    opt.add_argument("--tol", type=_positive, default=0.01, help="relative tolerance on R [-]")
+    opt.add_argument("--plot", type=Path, default=None, help="PNG of the search history")
+
+    swp = sub.add_parser(
+        "sweep",
+        help="optimal constant resistance over a grid of sea states (parallel, resumable)",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    swp.add_argument("--hs", type=_positive, nargs="+", default=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+                     help="significant wave heights [m]")  # fmt: skip
+    swp.add_argument("--tp", type=_positive, nargs="+", default=[4.0, 6.0, 8.0, 10.0, 12.0],
+                     help="peak periods [s]")  # fmt: skip
+    swp.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
+    _add_load_arguments(swp, with_resistance=False)
+    swp.add_argument("--seeds", type=int, nargs="+", default=[0], help="wave seeds per sea state")
+    swp.add_argument(
+        "--duration", type=_positive, default=600.0, help="simulated time per evaluation [s]"
+    )
+    swp.add_argument("--tol", type=_positive, default=0.02, help="relative tolerance on R [-]")
+    swp.add_argument(
+        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    swp.add_argument(
+        "--output",
+        type=Path,
+        default=Path("sweep.nc"),
+        help="result (netCDF); resumes from <output>.jsonl",
+    )
+    swp.add_argument(
+        "--plot", type=Path, default=None, help="heat-map PNG (default: beside the output)"
+    )
+    swp.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
     rep = sub.add_parser(
         "reproduce",
         help="run the seed study's cases and write docs/seed_reproduction.md with figures",
@@ -95,6 +141,103 @@ def build_parser() -> argparse.ArgumentParser:
                      help="irregular-wave run [s]")  # fmt: skip
     rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return parser
+
+
+def _add_sea_state_arguments(parser: argparse.ArgumentParser) -> None:
+    from .physics.waves import SPECTRA
+
+    wave = parser.add_argument_group("wave")
+    wave.add_argument("--wave", choices=["regular", "irregular"], default="regular")
+    wave.add_argument("--height", type=_positive, default=0.8, help="regular wave height H [m]")
+    wave.add_argument(
+        "--omega", type=_positive, default=0.8, help="regular wave frequency [rad/s]"
+    )
+    wave.add_argument("--hs", type=_positive, default=0.8, help="significant wave height [m]")
+    wave.add_argument("--tp", type=_positive, default=2 * np.pi / 0.8, help="peak period [s]")
+    wave.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
+    wave.add_argument("--gamma", type=_positive, default=3.3, help="JONSWAP peak enhancement [-]")
+    wave.add_argument("--seed", type=int, default=1, help="seed of the wave phases")
+
+
+def _add_load_arguments(parser: argparse.ArgumentParser, with_resistance: bool = True) -> None:
+    pto = parser.add_argument_group("load")
+    pto.add_argument("--load", choices=["A", "B", "C"] + (["ac"] if with_resistance else []), default="A",
+                     help="A: resistor; B: R parallel C; C: C parallel (R + source E)"
+                     + ("; ac: three-phase resistive load without rectifier" if with_resistance else ""))  # fmt: skip
+    if with_resistance:
+        pto.add_argument(
+            "--resistance", type=_positive, default=3.0, help="load resistance R [ohm]"
+        )
+    pto.add_argument("--capacitance", type=_positive, default=0.06, help="DC capacitance C [F]")
+    pto.add_argument("--source-voltage", type=_non_negative, default=100.0,
+                     help="Load C source voltage E [V]")  # fmt: skip
+    if with_resistance:
+        pto.add_argument("--connection", choices=["star", "delta"], default="delta",
+                         help="connection of the AC load")  # fmt: skip
+
+
+def _wave(args: argparse.Namespace):
+    from .physics.waves import IrregularWave, RegularWave
+
+    if args.wave == "regular":
+        return RegularWave(amplitude=args.height / 2, omega=args.omega), (
+            f"regular wave H = {args.height:g} m, omega = {args.omega:g} rad/s"
+        )
+    wave = IrregularWave(
+        Hs=args.hs, Tp=args.tp, spectrum=args.spectrum, gamma=args.gamma, seed=args.seed
+    )
+    return wave, f"{args.spectrum} sea Hs = {args.hs:g} m, Tp = {args.tp:.3g} s, seed {args.seed}"
+
+
+def _load(args: argparse.Namespace, resistance: float):
+    from .physics.circuit import ACResistiveLoad, BatteryLoad, RCLoad, ResistiveLoad
+
+    r, c, e = resistance, args.capacitance, args.source_voltage
+    if args.load == "A":
+        return ResistiveLoad(R=r)
+    if args.load == "B":
+        return RCLoad(R=r, C=c)
+    if args.load == "C":
+        return BatteryLoad(R=r, C=c, E=e)
+    return ACResistiveLoad(R=r, connection=args.connection)
+
+
+def _optimize(args: argparse.Namespace) -> int:
+    from .optimize import optimize_load, plot_history
+    from .physics.config import WECConfig
+
+    wave, label = _wave(args)
+    config = WECConfig.paper().with_load(_load(args, resistance=1.0))
+    started = time.perf_counter()
+    opt = optimize_load(config, wave, args.duration, bounds=(args.r_min, args.r_max), tol=args.tol,
+                        seeds=args.seeds)  # fmt: skip
+    elapsed = time.perf_counter() - started
+    print(f"{label}; load {args.load}")
+    print(f"optimal resistance R = {opt.R:.4g} ohm: mean load power {opt.power / 1e3:.3f} kW, "
+          f"mechanical {opt.mechanical_power / 1e3:.3f} kW")  # fmt: skip
+    print(f"{opt.n_simulations} simulations of {args.duration:g} s in {elapsed:.1f} s"
+          + ("" if opt.unimodal else "; WARNING: the power curve has more than one maximum"))  # fmt: skip
+    if args.plot is not None:
+        plot_history(opt, args.plot, title=f"{label}: R_opt = {opt.R:.3g} ohm")
+        print(f"history figure written to {args.plot}")
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .optimize import plot_sweep, sweep_sea_states
+    from .physics.config import WECConfig
+
+    config = WECConfig.paper().with_load(_load(args, resistance=1.0))
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    ds = sweep_sea_states(config, args.hs, args.tp, args.spectrum, args.seeds, args.duration,
+                          tol=args.tol, output=args.output, workers=args.workers,
+                          progress=not args.no_progress)  # fmt: skip
+    plot = args.plot or args.output.with_suffix(".png")
+    plot_sweep(ds, plot)
+    print(
+        f"sweep of {ds.sizes['Hs'] * ds.sizes['Tp']} sea states written to {args.output}; heat map {plot}"
+    )
+    return 0
 
 
 def _simulate(args: argparse.Namespace) -> int:
@@ -178,6 +321,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "simulate":
             return _simulate(args)
+        if args.command == "optimize":
+            return _optimize(args)
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "reproduce":
             from .reproduction import reproduce_seed_study
 

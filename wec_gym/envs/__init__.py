@@ -7,7 +7,14 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from .wave_to_wire import OBSERVABLES, SeaState, SeaStateDistribution, WaveToWireEnv
+from .wave_to_wire import (
+    OBSERVABLES,
+    SeaState,
+    SeaStateDistribution,
+    WaveToWireEnv,
+    action_to_resistance,
+    resistance_to_action,
+)
 
 __all__ = [
     "ENV_ID",
@@ -15,7 +22,9 @@ __all__ = [
     "SeaState",
     "SeaStateDistribution",
     "WaveToWireEnv",
+    "action_to_resistance",
     "register",
+    "resistance_to_action",
 ]
 
 ENV_ID = "wec_gym/WaveToWire-v0"

@@ -20,7 +20,30 @@ from ..physics.signals import hermite_read
 from ..physics.simulator import Simulator
 from ..physics.waves import IrregularWave, RealisedWave
 
-__all__ = ["OBSERVABLES", "SeaState", "SeaStateDistribution", "WaveToWireEnv"]
+__all__ = [
+    "OBSERVABLES",
+    "SeaState",
+    "SeaStateDistribution",
+    "WaveToWireEnv",
+    "action_to_resistance",
+    "resistance_to_action",
+]
+
+
+def action_to_resistance(action: float, r_min: float, r_max: float) -> float:
+    """Resistance [ohm] of an action in [-1, 1] (clipped): ``R_min (R_max/R_min)^((a+1)/2)``."""
+    a = min(max(float(action), -1.0), 1.0)
+    r = math.exp(math.log(r_min) + 0.5 * (a + 1.0) * math.log(r_max / r_min))
+    return min(max(r, r_min), r_max)  # no round-off outside the range
+
+
+def resistance_to_action(resistance: float, r_min: float, r_max: float) -> float:
+    """Action in [-1, 1] giving ``resistance`` [ohm]; the resistance must lie in the range."""
+    if not (r_min * (1 - 1e-12) <= resistance <= r_max * (1 + 1e-12)):
+        raise ValueError(f"resistance must be in [{r_min:g}, {r_max:g}] ohm; got {resistance!r}")
+    a = 2.0 * math.log(resistance / r_min) / math.log(r_max / r_min) - 1.0
+    return min(max(a, -1.0), 1.0)
+
 
 #: Signals the observation can hold: scale bringing each to order one [unit], unit, and
 #: the bounds of the scaled value in the observation space (values beyond are clipped).
@@ -317,7 +340,6 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.ctrl_dt, self.sim_dt = float(ctrl_dt), float(sim_dt)
         self.n_substeps = round(ratio)
         self.r_min, self.r_max = r_min, r_max
-        self._log_r_min, self._log_span = math.log(r_min), math.log(r_max / r_min)
         self.reward_scale = float(reward_scale)
         self.observations = tuple(observations)
         self.history = int(history)
@@ -349,25 +371,18 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     # ------------------------------------------------------------------ helpers
     def resistance_of(self, action: float) -> float:
         """Load resistance [ohm] for an action in [-1, 1] (clipped)."""
-        a = min(max(float(action), -1.0), 1.0)
-        return math.exp(self._log_r_min + 0.5 * (a + 1.0) * self._log_span)
+        return action_to_resistance(action, self.r_min, self.r_max)
 
     def action_of(self, resistance: float) -> float:
         """Action in [-1, 1] that gives ``resistance`` [ohm] (inside the range)."""
-        if not (self.r_min <= resistance <= self.r_max):
-            raise ValueError(
-                f"resistance must be in [{self.r_min:g}, {self.r_max:g}] ohm; got {resistance!r}"
-            )
-        return 2.0 * (np.log(resistance) - self._log_r_min) / self._log_span - 1.0
+        return resistance_to_action(resistance, self.r_min, self.r_max)
 
     def _sample(self) -> None:
         """Shift the history by one sample and write the newest values of the signals."""
         sim = self.simulator
         assert sim is not None
         eta = sim.elevation
-        resistance_action = (
-            2.0 * (math.log(self._resistance[0]) - self._log_r_min) / self._log_span - 1.0
-        )
+        resistance_action = resistance_to_action(self._resistance[0], self.r_min, self.r_max)
         _push_sample(
             self._history, sim._last_state[0], eta.t0, eta.h, eta.value, eta.slope, sim.time,
             resistance_action, self._columns, self._scales,

@@ -35,6 +35,8 @@ __all__ = [
     "Wave",
     "WaveComponents",
     "bretschneider_spectrum",
+    "energy_period_ratio",
+    "estimate_sea_state",
     "jonswap_spectrum",
     "pierson_moskowitz_spectrum",
     "spectral_moment",
@@ -410,3 +412,70 @@ class RealisedWave(Wave):
     def components(self, rng: np.random.Generator | None = None) -> WaveComponents:
         """The stored components; ``rng`` is ignored."""
         return self.realisation
+
+
+def energy_period_ratio(spectrum: str = "pierson-moskowitz", gamma: float = 3.3) -> float:
+    """``T_e / T_p`` of a spectrum shape, with ``T_e = 2 pi m_-1 / m_0`` the energy period [-].
+
+    0.857 for Pierson-Moskowitz and Bretschneider, about 0.90 for JONSWAP with gamma 3.3;
+    computed by quadrature of this module's spectra.
+    """
+    wave = IrregularWave(Hs=1.0, Tp=2 * np.pi, spectrum=spectrum, gamma=gamma)  # type: ignore[arg-type]
+    omega = np.linspace(0.05, 20.0, 40_000)
+    density = wave.spectral_density(omega)
+    m0 = spectral_moment(omega, density, 0)
+    m_minus1 = spectral_moment(omega, density, -1)
+    return float(2 * np.pi * m_minus1 / m0 / (2 * np.pi))
+
+
+def estimate_sea_state(
+    elevation: ArrayLike,
+    dt: float,
+    spectrum: str = "pierson-moskowitz",
+    gamma: float = 3.3,
+    segment: float = 100.0,
+) -> tuple[float, float]:
+    """Estimate ``(Hs, Tp)`` from a record of wave elevation at one point.
+
+    ``Hs = 4 sqrt(m0)`` from the record's variance. The energy period
+    ``T_e = 2 pi m_-1 / m_0`` from a Welch spectrum is a low-variance statistic; ``Tp``
+    follows with the ratio ``T_e / T_p`` of the assumed spectrum shape
+    (:func:`energy_period_ratio`), as a deployed controller that knows its site's
+    spectrum type would do.
+
+    Parameters
+    ----------
+    elevation : array_like
+        Elevation samples [m], evenly spaced.
+    dt : float
+        Sample spacing [s].
+    spectrum : str
+        Assumed spectrum shape.
+    gamma : float
+        JONSWAP peak enhancement of the assumed shape [-].
+    segment : float
+        Welch segment length [s].
+
+    Returns
+    -------
+    (float, float)
+        ``Hs`` [m] and ``Tp`` [s].
+    """
+    from scipy.signal import welch
+
+    eta = np.asarray(elevation, dtype=float)
+    if eta.ndim != 1 or eta.size < 16 or not np.all(np.isfinite(eta)):
+        raise ValueError(
+            f"elevation must be a finite 1-D record of >= 16 samples; got shape {eta.shape}"
+        )
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be a sample spacing > 0 s; got {dt!r}")
+    hs = 4.0 * float(np.std(eta))
+    nperseg = int(min(eta.size, max(16, round(segment / dt))))
+    f, density = welch(eta - eta.mean(), fs=1.0 / dt, nperseg=nperseg)
+    f, density = f[1:], density[1:]
+    m0 = float(np.trapezoid(density, f))
+    if m0 <= 0:
+        return hs, float("nan")
+    energy_period = float(np.trapezoid(density / f, f)) / m0
+    return hs, energy_period / energy_period_ratio(spectrum, gamma)

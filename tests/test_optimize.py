@@ -1,0 +1,130 @@
+"""Golden-section search of the optimal constant load, and sea-state sweeps."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import wec_gym as wg
+from wec_gym.optimize import (
+    NonUnimodalWarning,
+    golden_section_maximum,
+    optimize_load,
+    plot_history,
+    sweep_sea_states,
+    wave_power,
+)
+
+
+def test_golden_section_agrees_with_dense_grid_on_a_smooth_function():
+    """Location within the tolerance, value within 0.2 %, of a 100,001-point grid."""
+
+    def f(x):
+        return 3.0 - (x - 1.234) ** 2 + 0.1 * np.sin(3 * x)
+
+    res = golden_section_maximum(f, -2.0, 4.0, tol=1e-3)
+    grid = np.linspace(-2.0, 4.0, 100_001)
+    best = grid[np.argmax(f(grid))]
+    assert abs(res.x - best) <= 1e-3
+    assert res.value == pytest.approx(f(best), rel=0.002)
+    assert res.unimodal
+
+
+def test_non_unimodal_curve_is_reported():
+    def f(x):
+        return np.exp(-((x - 1.0) ** 2) / 0.05) + 1.2 * np.exp(-((x - 3.0) ** 2) / 0.05)
+
+    with pytest.warns(NonUnimodalWarning, match="local maxima"):
+        res = golden_section_maximum(f, 0.0, 4.0, tol=1e-3, n_grid=9)
+    assert not res.unimodal
+    assert res.x == pytest.approx(3.0, abs=0.01)  # the higher peak is refined
+
+
+def test_seed_regular_wave_converges_within_30_simulations(paper_config):
+    opt = optimize_load(paper_config, wg.RegularWave(0.4, 0.8), duration=200.0, tol=0.01)
+    assert opt.n_simulations <= 30
+    assert opt.unimodal
+    assert 0.5 < opt.R < 50.0
+    assert len(opt.history) == opt.n_simulations
+
+
+@pytest.mark.slow
+def test_optimum_agrees_with_dense_grid_on_the_simulator(paper_config):
+    """Golden-section R within its 2 % tolerance of a 41-point grid's best (refined
+    by a parabola through the top three), power within 0.2 %."""
+    wave = wg.RegularWave(0.4, 0.8)
+    duration = 150.0
+    opt = optimize_load(paper_config, wave, duration, bounds=(0.5, 20.0), tol=0.02)
+    t0 = opt.attrs["t_start"]
+    log_r = np.linspace(math.log(0.5), math.log(20.0), 41)
+    powers = np.array([
+        wg.simulate(paper_config.with_load(wg.ResistiveLoad(R=math.exp(x))), wave, duration,
+                    record_dt=0.1).mean_power("load", t0)
+        for x in log_r
+    ])  # fmt: skip
+    i = int(np.argmax(powers))
+    a, b, _ = np.polyfit(log_r[i - 1 : i + 2], powers[i - 1 : i + 2], 2)
+    x_best = -b / (2 * a)
+    assert abs(math.log(opt.R) - x_best) <= math.log1p(0.02)
+    assert opt.power == pytest.approx(powers.max(), rel=0.002)
+
+
+def test_common_random_numbers_and_seed_averaging(paper_config):
+    wave = wg.IrregularWave(Hs=0.8, Tp=7.0, seed=5)
+    opt = optimize_load(paper_config, wave, 120.0, seeds=[1, 2], tol=0.05)
+    assert opt.n_simulations == 2 * len(opt.history)
+    assert opt.attrs["seeds"] == 2
+
+
+def test_all_dc_loads_can_be_optimised(paper_config):
+    for load in (wg.RCLoad(R=2.0, C=0.06), wg.BatteryLoad(R=2.0, C=0.06, E=50.0)):
+        opt = optimize_load(
+            paper_config.with_load(load), wg.RegularWave(0.4, 0.8), 100.0, tol=0.05
+        )
+        assert opt.power > 0
+
+
+def test_bad_optimize_arguments(paper_config):
+    wave = wg.RegularWave(0.4, 0.8)
+    with pytest.raises(ValueError, match="bounds"):
+        optimize_load(paper_config, wave, 100.0, bounds=(10.0, 1.0))
+    with pytest.raises(ValueError, match="tol"):
+        optimize_load(paper_config, wave, 100.0, tol=0.0)
+    with pytest.raises(ValueError, match="GeneratorPTO"):
+        optimize_load(paper_config.with_pto(wg.LinearDamperPTO(c=1e4)), wave, 100.0)
+
+
+def test_history_figure(paper_config, tmp_path):
+    opt = optimize_load(paper_config, wg.RegularWave(0.4, 0.8), 60.0, tol=0.1)
+    path = plot_history(opt, tmp_path / "history.png")
+    assert path.stat().st_size > 10_000
+
+
+def test_wave_power_deep_water_limit():
+    """J = rho g^2 Hs^2 T_e / (64 pi) in deep water, within 1 %."""
+    wave = wg.IrregularWave(Hs=2.0, Tp=5.0)
+    t_e = 0.857 * 5.0
+    expected = 1025 * 9.81**2 * 2.0**2 * t_e / (64 * np.pi)
+    assert wave_power(wave, water_depth=1000.0) == pytest.approx(expected, rel=0.01)
+
+
+def test_sweep_writes_results_and_resumes(paper_config, tmp_path):
+    out = tmp_path / "sweep.nc"
+    kwargs = dict(
+        Hs=(0.5, 1.0), Tp=(6.0,), duration=60.0, tol=0.1, output=out, workers=1, progress=False
+    )
+    ds = sweep_sea_states(paper_config, **kwargs)
+    assert ds["R_opt"].shape == (2, 1)
+    assert ds["P_opt"].attrs["units"] == "W"
+    assert np.all(ds["P_opt"].values > 0)
+    assert np.all((ds["efficiency"].values > 0) & (ds["efficiency"].values < 1))
+    journal = out.with_name("sweep.nc.jsonl")
+    assert len(journal.read_text().splitlines()) == 2
+    # drop one finished sea state from the journal: a rerun computes only that one
+    journal.write_text(journal.read_text().splitlines()[0] + "\n")
+    again = sweep_sea_states(paper_config, **kwargs)
+    assert len(journal.read_text().splitlines()) == 2
+    np.testing.assert_allclose(again["R_opt"].values, ds["R_opt"].values)
+    with xr.open_dataset(out) as saved:
+        np.testing.assert_allclose(saved["P_opt"].values, ds["P_opt"].values)
