@@ -113,6 +113,9 @@ def reproduce_seed_study(
         for kind, R, C, E, seed_power in SEED_TABLE_1:
             config = paper.with_load(_load(kind, R, C, E))
             res = simulate(config, wave, duration, record_dt=0.01)
+            if (kind, R) == ("A", 2.0):  # equivalent linear damping of the generator chain
+                speed = res.velocity[res.time >= t_avg]
+                c_equivalent = res.mean_power("mechanical", t_avg) / float(np.mean(speed**2))
             double = simulate(config, wave_double, duration, record_dt=0.01)
             rows.append(
                 _Row(
@@ -277,6 +280,12 @@ def reproduce_seed_study(
         "  far above 0.8 rad/s, so it rides the wave and the relative motion a damper can",
         "  use is small. Resonance at 0.8 rad/s would need a moving mass of",
         f"  {resonant_mass:,.0f} kg, not the {m:,.0f} kg a freely floating 4 m x 0.5 m cylinder has.",
+        f"- The generator chain with Load A at 2 Ω loads the buoy like a damper of about",
+        f"  {c_equivalent:,.0f} N s/m (mechanical power / mean squared speed), "
+        f"{c_equivalent / c_opt:.2f} of c_opt: with the stated N_c = 10 and",
+        "  psi_pm = 0.4 Wb the electromagnetic force is too weak to reach even the passive",
+        f"  bound; a flux linkage {np.sqrt(c_opt / c_equivalent):.1f} times larger (more coils in series per",
+        "  phase, as full-scale linear generators have) would be needed to load it optimally.",
         "",
         "Which stated or assumed value would explain the gap: the wave amplitude. For the",
         f"passive bound alone to reach 6.1 kW the amplitude must be at least {amplitude_for_seed:.2f} m.",
@@ -284,7 +293,8 @@ def reproduce_seed_study(
         "been used as the *amplitude*, our load powers (last column) come to",
         f"{ratio_double.min():.2f}-{ratio_double.max():.2f} times the seed's. An unstated moving mass",
         "(translator, ballast) that brings the buoy towards resonance would also raise the",
-        "power. Neither is given, so neither is assumed in the package's defaults.",
+        "power, and so would a stronger generator coupling (above). None of these is given,",
+        "so none is assumed in the package's defaults.",
         "",
         "## Irregular wave: Pierson-Moskowitz, Hs = 0.8 m, ωp = 0.8 rad/s, Load A with 3 Ω",
         "",
