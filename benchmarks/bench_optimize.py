@@ -23,10 +23,10 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-import wec_gym as wg  # noqa: E402
-from wec_gym.optimize import optimize_load, sweep_sea_states  # noqa: E402
+import wec_gym as wg
+from wec_gym.optimize import optimize_load, sweep_sea_states
 
 
 def main() -> None:

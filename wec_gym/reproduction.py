@@ -280,7 +280,7 @@ def reproduce_seed_study(
         "  far above 0.8 rad/s, so it rides the wave and the relative motion a damper can",
         "  use is small. Resonance at 0.8 rad/s would need a moving mass of",
         f"  {resonant_mass:,.0f} kg, not the {m:,.0f} kg a freely floating 4 m x 0.5 m cylinder has.",
-        f"- The generator chain with Load A at 2 Ω loads the buoy like a damper of about",
+        "- The generator chain with Load A at 2 Ω loads the buoy like a damper of about",
         f"  {c_equivalent:,.0f} N s/m (mechanical power / mean squared speed), "
         f"{c_equivalent / c_opt:.2f} of c_opt: with the stated N_c = 10 and",
         "  psi_pm = 0.4 Wb the electromagnetic force is too weak to reach even the passive",

@@ -26,7 +26,6 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
-from scipy.optimize import brentq
 
 if TYPE_CHECKING:
     from .radiation import RadiationStateSpace
@@ -49,37 +48,38 @@ _UNITS = {
 }
 
 
-def wavenumber(omega: ArrayLike, water_depth: float, g: float = 9.81) -> FloatArray:
-    """Wavenumber from the finite-depth dispersion relation ``omega^2 = g k tanh(k h)``.
+def wavenumber(omega: ArrayLike, water_depth: float, g: float = 9.81) -> np.ndarray:
+    """Wavenumber from the linear dispersion relation ``omega^2 = g k tanh(k h)``.
 
     Parameters
     ----------
     omega : array_like
         Angular frequency [rad/s], > 0.
     water_depth : float
-        Water depth ``h`` [m]; ``inf`` gives ``omega^2 / g``.
+        Water depth [m], ``np.inf`` for deep water.
     g : float
         Gravitational acceleration [m/s^2].
 
     Returns
     -------
-    ndarray
-        Wavenumber ``k`` [rad/m].
+    numpy.ndarray
+        Wavenumber [rad/m].
     """
-    w = np.atleast_1d(np.asarray(omega, dtype=float))
-    k_deep = w**2 / g
-    if not np.isfinite(water_depth):
+    om = np.asarray(omega, dtype=float)
+    k_deep = om**2 / g
+    if np.isinf(water_depth):
         return k_deep
-    out = np.empty_like(w)
-    for i, (wi, kd) in enumerate(zip(w, k_deep, strict=True)):
-        out[i] = brentq(
-            lambda k, wi=wi: g * k * np.tanh(k * water_depth) - wi**2,
-            kd * 0.5,
-            max(kd, wi / np.sqrt(g * water_depth)) * 2.0 + 1e-12,
-            xtol=1e-15,
-            rtol=1e-15,
-        )
-    return out
+    # Newton iteration on f(k) = k tanh(kh) - k_deep, started above the root (f convex)
+    k = np.maximum(k_deep, om / np.sqrt(g * water_depth))
+    for _ in range(100):
+        th = np.tanh(k * water_depth)
+        f = k * th - k_deep
+        df = th + k * water_depth * (1.0 - th**2)
+        step = f / df
+        k = k - step
+        if np.all(np.abs(step) <= 1e-14 * k):
+            break
+    return k
 
 
 @dataclass(frozen=True, eq=False)
