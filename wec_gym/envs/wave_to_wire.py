@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from ..physics.circuit import ACResistiveLoad
 from ..physics.config import GeneratorPTO, WECConfig
-from ..physics.kernel import SERIES, WORK_TERMS
+from ..physics.kernel import SERIES, WORK_TERMS, wave_to_wire_run
 from ..physics.signals import hermite_read
 from ..physics.simulator import Simulator
 from ..physics.waves import IrregularWave, RealisedWave
@@ -144,9 +144,10 @@ class SeaStateDistribution:
 
 @nb.njit(cache=True)
 def _push_sample(
-    history, last, eta_t0, eta_h, eta_value, eta_slope, t, resistance, columns, scales
+    history, last, eta_t0, eta_h, eta_value, eta_slope, t, resistance, columns, scales, low, high
 ):  # pragma: no cover - jit
-    """Shift ``history`` up one row and fill its last row with the scaled signals.
+    """Shift ``history`` up one row, fill its last row with the scaled signals, and return
+    the flat float32 observation clipped to ``[low, high]``.
 
     ``columns[k]`` indexes the kernel's SERIES, or is -1 for the elevation and -2 for the
     resistance in action units.
@@ -164,16 +165,36 @@ def _push_sample(
         else:
             value = last[c]
         history[n_rows - 1, k] = value / scales[k]
-
-
-@nb.njit(cache=True)
-def _flatten_clipped(history, low, high):  # pragma: no cover - jit
-    """The history as a flat float32 observation, clipped to the space's bounds."""
     flat = history.ravel()
     out = np.empty(flat.shape[0], dtype=np.float32)
     for i in range(flat.shape[0]):
         out[i] = min(max(flat[i], low[i]), high[i])
     return out
+
+
+@nb.njit(cache=True)
+def _control_interval(
+    y, elec, work, step0, dt, n_steps, mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value,
+    exc_slope, pto_kind, gen, circ, load_kind, load, resistance, last_state, last_work,
+    history, eta_t0, eta_h, eta_value, eta_slope, resistance_action, columns, scales, low,
+    high, work_delta,
+):  # fmt: skip  # pragma: no cover - jit
+    """One control interval in one compiled call: the kernel, the interval's work
+    integrals into ``work_delta`` [J], and the new observation (as :func:`_push_sample`)."""
+    for k in range(work.shape[0]):
+        work_delta[k] = work[k]
+    no_motion = np.zeros(0)
+    wave_to_wire_run(
+        y, elec, work, step0, dt, n_steps, n_steps, 0, mech, ss_a, ss_b, ss_c, exc_t0, exc_h,
+        exc_value, exc_slope, no_motion, no_motion, pto_kind, gen, circ, load_kind, load,
+        resistance, last_state, last_work,
+    )  # fmt: skip
+    for k in range(work.shape[0]):
+        work_delta[k] = work[k] - work_delta[k]
+    return _push_sample(
+        history, last_state[0], eta_t0, eta_h, eta_value, eta_slope, (step0 + n_steps) * dt,
+        resistance_action, columns, scales, low, high,
+    )  # fmt: skip
 
 
 class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -361,6 +382,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         column = {"eta": -1, "resistance": -2, **_SERIES_COLUMN}
         self._columns = np.array([column[name] for name in self.observations], dtype=np.int64)
         self._history = np.zeros((self.history, len(self.observations)))
+        self._obs = np.zeros(n_obs, dtype=np.float32)
+        self._work_delta = np.zeros(len(WORK_TERMS))
         self._resistance = np.ones(1)
         self._load_column = WORK_TERMS.index("load_energy")
         self._pto_column = WORK_TERMS.index("pto_work")
@@ -378,28 +401,36 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return resistance_to_action(resistance, self.r_min, self.r_max)
 
     def _sample(self) -> None:
-        """Shift the history by one sample and write the newest values of the signals."""
+        """Shift the history by one sample, write the newest values, keep the observation."""
         sim = self.simulator
         assert sim is not None
         eta = sim.elevation
         resistance_action = resistance_to_action(self._resistance[0], self.r_min, self.r_max)
-        _push_sample(
+        self._obs = _push_sample(
             self._history, sim._last_state[0], eta.t0, eta.h, eta.value, eta.slope, sim.time,
-            resistance_action, self._columns, self._scales,
+            resistance_action, self._columns, self._scales, self._low, self._high,
         )  # fmt: skip
 
     def _observation(self) -> NDArray[np.float32]:
-        return _flatten_clipped(self._history, self._low, self._high)
+        return self._obs.copy()
 
     def _advance(self, resistance: float) -> NDArray[np.float64]:
         """One control interval; returns the interval's work integrals [J]."""
         sim = self.simulator
         assert sim is not None
         self._resistance[0] = resistance
-        before = sim.work.copy()
-        sim.advance(self.n_substeps, self._resistance)
-        self._sample()
-        return sim.work - before
+        n = self.n_substeps
+        sim.prepare(n)
+        eta = sim.elevation
+        self._obs = _control_interval(
+            sim.y, sim.elec, sim.work, sim.step_index, sim.dt, n, *sim.model_arguments,
+            *sim.pto_arguments, self._resistance, sim._last_state, sim._last_work,
+            self._history, eta.t0, eta.h, eta.value, eta.slope,
+            resistance_to_action(resistance, self.r_min, self.r_max), self._columns,
+            self._scales, self._low, self._high, self._work_delta,
+        )  # fmt: skip
+        sim.commit(n)
+        return self._work_delta
 
     # ------------------------------------------------------------------ Env API
     def reset(
@@ -423,6 +454,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             amplitude_rate=self.sea_state_drift / 3600.0,
         )
         self._history[:] = 0.0
+        self._obs = self._history.reshape(-1).astype(np.float32)
         self._frames.clear()
         r_warm = float(np.sqrt(self.r_min * self.r_max))
         n_warm = round(self.warmup / self.ctrl_dt)

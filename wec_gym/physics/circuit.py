@@ -165,6 +165,12 @@ class ACResistiveLoad:
 
 DCLoad = ResistiveLoad | RCLoad | BatteryLoad
 
+#: LLVM fast-math flags of the circuit and wave-to-wire kernels: fused multiply-add,
+#: reciprocal instead of division, signless zeros. No assumption that values are finite
+#: (end stops use inf) and no approximate functions: results stay within round-off of
+#: the strict build (the twin tests hold at 1e-10).
+FASTMATH = {"contract", "arcp", "nsz"}
+
 # Conduction patterns: PATTERN_SIGN[p, k] = +1 (upper diode), -1 (lower) or 0 (blocked).
 PATTERN_SIGN = np.array(
     [
@@ -177,7 +183,7 @@ PATTERN_SIGN = np.array(
 )  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, fastmath=FASTMATH)
 def _pattern_solution(p, b, g, v_f, y_dc, j_dc, out):  # pragma: no cover - jit
     """Solve the step equations for pattern ``p``; return its constraint violation [A or V].
 
@@ -232,7 +238,7 @@ def _pattern_solution(p, b, g, v_f, y_dc, j_dc, out):  # pragma: no cover - jit
     return violation
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, fastmath=FASTMATH)
 def solve_bridge(b, g, v_f, y_dc, j_dc, start, out):  # pragma: no cover - jit
     """Find the consistent conduction pattern and its solution (see the module docstring).
 

@@ -33,7 +33,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .circuit import PATTERN_SIGN, solve_bridge
+from .circuit import FASTMATH, PATTERN_SIGN, solve_bridge
 from .generator import flux_linkage_gradient, flux_linkage_gradient_near
 from .signals import hermite_read
 
@@ -82,7 +82,7 @@ def _extra_force(z, v, mech):  # pragma: no cover - jit
     return f
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, fastmath=FASTMATH)
 def wave_to_wire_run(
     y, elec, work, step0, dt, n_steps, record_every, record_start,
     mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,

@@ -542,8 +542,17 @@ class Simulator:
     def _pack_arguments(self) -> None:
         """The kernel arguments that change only with the wave table."""
         ss, exc, pto = self.radiation, self.excitation, self.pto
-        self._model_args = (self.mech, ss.bands, ss.B, ss.C, exc.t0, exc.h, exc.value, exc.slope)
-        self._pto_args = (pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load)
+        self.model_arguments = (
+            self.mech,
+            ss.bands,
+            ss.B,
+            ss.C,
+            exc.t0,
+            exc.h,
+            exc.value,
+            exc.slope,
+        )
+        self.pto_arguments = (pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load)
 
     @property
     def time(self) -> float:
@@ -557,6 +566,22 @@ class Simulator:
         return values
 
     # ---------------------------------------------------------------- stepping
+    def prepare(self, n_steps: int) -> None:
+        """Make sure the wave tables cover the next ``n_steps`` steps."""
+        t_end = (self.step_index + n_steps) * self.dt
+        if t_end + self.dt > self.excitation.t_end:
+            self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
+
+    def commit(self, n_steps: int) -> None:
+        """Account for ``n_steps`` steps taken by the kernel; raise if the state diverged."""
+        self.step_index += n_steps
+        if not (
+            math.isfinite(self.y[1])
+            and math.isfinite(self.elec[3])
+            and math.isfinite(self.work[2])
+        ):
+            raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
+
     def advance(
         self,
         n_steps: int,
@@ -579,9 +604,7 @@ class Simulator:
             Where to record (see :func:`wave_to_wire_run`); by default only the state after
             the last step is kept (:meth:`state`, :attr:`work`).
         """
-        t_end = (self.step_index + n_steps) * self.dt
-        if t_end + self.dt > self.excitation.t_end:
-            self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
+        self.prepare(n_steps)
         if out_state is None or out_work is None:
             record_every, out_state, out_work, record_start = (
                 n_steps, self._last_state, self._last_work, 0
@@ -598,16 +621,10 @@ class Simulator:
             motion_z = motion_v = _EMPTY
         self.kernel(
             self.y, self.elec, self.work, self.step_index, self.dt, n_steps, record_every,
-            record_start, *self._model_args, motion_z, motion_v, *self._pto_args, resistance,
-            out_state, out_work,
+            record_start, *self.model_arguments, motion_z, motion_v, *self.pto_arguments,
+            resistance, out_state, out_work,
         )  # fmt: skip
-        self.step_index += n_steps
-        if not (
-            math.isfinite(self.y[1])
-            and math.isfinite(self.elec[3])
-            and math.isfinite(self.work[2])
-        ):
-            raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
+        self.commit(n_steps)
         if out_state is not self._last_state:
             self._last_state[0] = out_state[record_start + n_steps // record_every - 1]
 
