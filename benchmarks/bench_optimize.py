@@ -35,7 +35,7 @@ def main() -> None:
     args = parser.parse_args()
     config = wg.WECConfig.paper()
     wave = wg.IrregularWave(Hs=0.8, Tp=2 * np.pi / 0.8, seed=1)
-    optimize_load(config, wave, 20.0, tol=0.2)  # warm-up
+    optimize_load(config, wave, 60.0, tol=0.2)  # warm-up
     t0 = time.perf_counter()
     opt = optimize_load(config, wave, 600.0)
     t_one = time.perf_counter() - t0

@@ -66,3 +66,24 @@ def test_simulate_with_each_load(tmp_path, capsys):
         assert main(["simulate", "--load", load, "--duration", "20", "--no-progress"]) == 0
         assert "mean load" in capsys.readouterr().out
     assert main(["simulate", "--pto", "damper", "--duration", "20", "--no-progress"]) == 0
+
+
+def test_optimize_prints_the_optimum_and_writes_the_history(tmp_path, capsys):
+    png = tmp_path / "history.png"
+    code = main(["optimize", "--duration", "60", "--tol", "0.1", "--plot", str(png)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "optimal resistance R =" in text and "simulations" in text
+    assert png.stat().st_size > 10_000
+
+
+def test_sweep_writes_dataset_and_heat_map(tmp_path, capsys):
+    out = tmp_path / "sweep.nc"
+    code = main(["sweep", "--hs", "0.5", "1.0", "--tp", "6", "--duration", "60", "--tol", "0.2",
+                 "--workers", "1", "--output", str(out), "--no-progress"])  # fmt: skip
+    assert code == 0
+    with xr.open_dataset(out) as ds:
+        assert ds["R_opt"].shape == (2, 1)
+        assert ds["R_opt"].attrs["units"] == "ohm"
+    assert out.with_suffix(".png").stat().st_size > 10_000
+    assert "sweep of 2 sea states" in capsys.readouterr().out
