@@ -2,6 +2,7 @@
 
 from . import envs  # registers wec_gym/WaveToWire-v0
 from .envs import SeaState, SeaStateDistribution, WaveToWireEnv
+from .optimize import LoadOptimum, optimize_load, sweep_sea_states
 from .physics import (
     ACResistiveLoad,
     BatteryLoad,
@@ -38,6 +39,7 @@ __all__ = [
     "IrregularWave",
     "LinearDamperPTO",
     "LinearGenerator",
+    "LoadOptimum",
     "PrescribedMotion",
     "RCLoad",
     "RadiationConfig",
@@ -52,5 +54,7 @@ __all__ = [
     "WaveToWireEnv",
     "__version__",
     "envs",
+    "optimize_load",
     "simulate",
+    "sweep_sea_states",
 ]
