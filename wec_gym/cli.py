@@ -294,7 +294,7 @@ def _simulate(args: argparse.Namespace) -> int:
     ledger = result.energy_ledger(t_start=t_start)
     print(f"{label}; {pto_label}")
     print(f"simulated {args.duration:g} s at dt = {args.dt:g} s in {elapsed:.2f} s "
-          f"({args.duration / elapsed:,.0f} x real time)")  # fmt: skip
+          f"({args.duration / elapsed:,.0f} x real time; a first run includes compiling the kernels)")  # fmt: skip
     print(f"averaged over t >= {t_start:g} s:")
     kinds = ["excitation", "radiated", "mechanical"]
     if args.pto == "generator":
