@@ -205,6 +205,7 @@ def test_prescribed_sinusoid_ledger():
     assert ledger["emf_work"] == pytest.approx(
         losses + ledger["load_energy"] + ledger["electrical_energy_change"], rel=1e-4
     )
+    assert abs(ledger["residual"]) < 1e-3 * ledger["pto_work"]
 
 
 @pytest.mark.parametrize(

@@ -270,7 +270,9 @@ class SimulationResult:
         ``cable_copper_loss``, ``diode_loss``, ``load_energy`` and
         ``electrical_energy_change``; for a damper, ``pto_work``. ``residual`` is input
         minus sinks, zero up to the scheme's error. ``pto_work`` (mechanical) and
-        ``emf_work`` (electrical at the EMF) are reported for the generator too.
+        ``emf_work`` (electrical at the EMF) are reported for the generator too. Under a
+        :class:`PrescribedMotion` the input is ``pto_work`` (the bench drive) and the
+        buoy's mechanical energy does not enter.
         """
         i0, i1 = self._window(t_start, t_end)
         ledger = {name: float(w[i1] - w[i0]) for name, w in self.work.items()}
@@ -291,6 +293,11 @@ class SimulationResult:
                     "electrical_energy_change",
                 )
             )
+        if self.attrs.get("prescribed_motion"):
+            # a test bench: the drive's work on the translator is the input
+            ledger["mechanical_energy_change"] = 0.0
+            ledger["residual"] = ledger["pto_work"] - sinks
+            return ledger
         ledger["residual"] = (
             ledger["excitation_work"]
             + ledger["extra_work"]
@@ -723,6 +730,7 @@ def simulate(
         "ramp_duration": sim.ramp_duration,
         "pto": repr(config.pto.load) if isinstance(config.pto, GeneratorPTO) else "damper",
         "input": repr(wave) if sim.motion is None else sim.motion.description,
+        "prescribed_motion": int(sim.motion is not None),
     }
     n_rec = n_steps // record_every + 1
     out_state = np.zeros((n_rec, N_SERIES))
