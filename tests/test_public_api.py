@@ -35,3 +35,21 @@ def test_design_names_work_as_documented():
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
     env.close()
+
+
+def test_physics_core_does_not_import_rl_libraries():
+    """The layering of DESIGN.md: nothing under wec_gym/physics imports gymnasium, SB3 or torch."""
+    import ast
+    from pathlib import Path
+
+    forbidden = {"gymnasium", "gym", "stable_baselines3", "torch"}
+    for path in (Path(wg.__file__).parent / "physics").glob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names = [alias.name.split(".")[0] for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module.split(".")[0]]
+            else:
+                continue
+            assert not forbidden.intersection(names), f"{path.name} imports {names}"
