@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,6 +34,9 @@ __all__ = [
 ]
 
 Observation = NDArray[np.float32]
+
+#: File name of the shipped optimal-load table (in ``wec_gym/data``).
+DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
 
 
 def _batch(observation: Observation) -> tuple[NDArray[np.float64], bool]:
@@ -76,10 +81,21 @@ class OptimalResistanceTable:
         object.__setattr__(self, "_interp", RegularGridInterpolator((grid_hs, grid_tp), values))
 
     @classmethod
-    def from_netcdf(cls, path: str) -> OptimalResistanceTable:
+    def from_netcdf(cls, path: str | Path) -> OptimalResistanceTable:
         """Read a sweep result."""
         with xr.open_dataset(path) as ds:
             return cls(ds.load())
+
+    @classmethod
+    def default(cls) -> OptimalResistanceTable:
+        """The shipped sweep of the seed study's converter with Load A.
+
+        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s, two seeds of 600 s per sea
+        state, written by ``wec-gym sweep --seeds 0 1``.
+        """
+        path = resources.files("wec_gym") / "data" / DEFAULT_TABLE
+        with resources.as_file(path) as p:
+            return cls.from_netcdf(p)
 
     def resistance(self, Hs: float, Tp: float) -> float:
         """Optimal constant resistance [ohm] for a sea state (Hs [m], Tp [s])."""
@@ -236,15 +252,18 @@ class EstimatedSeaStateAgent:
             middle if initial_resistance is None else float(initial_resistance)
         )
         self._records: list[list[float]] = []
+        self._steps: list[int] = []
         self._resistance: list[float] = []
         self.estimates: list[tuple[float, float]] = []
 
     def _reset(self, n: int, index: int | None = None) -> None:
         while len(self._records) < n:
             self._records.append([])
+            self._steps.append(0)
             self._resistance.append(self.initial_resistance)
         if index is not None:
             self._records[index] = []
+            self._steps[index] = 0
             self._resistance[index] = self.initial_resistance
 
     def predict(
@@ -264,9 +283,15 @@ class EstimatedSeaStateAgent:
             record = self._records[i]
             record.append(float(row[self.elevation_index]))
             del record[: max(0, len(record) - self.window)]
-            if len(record) >= self.min_window and len(record) % self.update_every == 0:
-                hs, tp = estimate_sea_state(np.array(record), self.ctrl_dt, spectrum=self.spectrum)
-                if math.isfinite(tp) and hs > 0:
+            self._steps[i] += 1
+            if len(record) >= self.min_window and self._steps[i] % self.update_every == 0:
+                try:
+                    hs, tp = estimate_sea_state(
+                        np.array(record), self.ctrl_dt, spectrum=self.spectrum
+                    )
+                except ValueError:  # a flat record (calm water): keep the last resistance
+                    pass
+                else:
                     self.estimates.append((hs, tp))
                     self._resistance[i] = self.table.resistance(hs, tp)
             r = min(max(self._resistance[i], self.resistance_range[0]), self.resistance_range[1])

@@ -111,3 +111,15 @@ def test_agents_answer_batches():
     assert action.shape == (3, 1)
     single, _ = ConstantLoadAgent(5.0).predict(obs[0])
     assert single.shape == (1,)
+
+
+def test_estimated_agent_updates_on_schedule():
+    """One estimate every update_every seconds once min_window is filled, window full or not."""
+    rng = np.random.default_rng(0)
+    for window in (500.0, 600.0):
+        agent = EstimatedSeaStateAgent(
+            small_table(), window=window, min_window=100.0, update_every=30.0
+        )
+        for _ in range(4000):  # 1000 s at 0.25 s
+            agent.predict(np.array([rng.normal(0, 0.2), 0.0, 0.0], dtype=np.float32))
+        assert len(agent.estimates) == pytest.approx((1000 - 100) / 30, abs=4)

@@ -205,3 +205,11 @@ def test_ppo_learns_for_256_steps():
     model.learn(256)
     action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
     assert action.shape == (1,)
+
+
+def test_warmup_is_not_rounded_up_and_components_are_checked():
+    env = WaveToWireEnv(warmup=20.2, episode_duration=30.0)
+    _, info = env.reset(seed=0)
+    assert info["time"] == pytest.approx(20.2)
+    with pytest.raises(ValueError, match="n_components"):
+        WaveToWireEnv(n_components=3)

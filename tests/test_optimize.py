@@ -128,3 +128,14 @@ def test_sweep_writes_results_and_resumes(paper_config, tmp_path):
     np.testing.assert_allclose(again["R_opt"].values, ds["R_opt"].values)
     with xr.open_dataset(out) as saved:
         np.testing.assert_allclose(saved["P_opt"].values, ds["P_opt"].values)
+
+
+def test_unseeded_waves_give_common_random_numbers():
+    """An unseeded irregular wave is drawn once: every evaluation sees the same sea."""
+    from wec_gym.optimize import _realisations
+
+    (fixed,) = _realisations(wg.IrregularWave(Hs=1.0, Tp=6.0), None)
+    a, b = fixed.components(), fixed.components()
+    np.testing.assert_array_equal(a.phase, b.phase)
+    seeded = _realisations(wg.IrregularWave(Hs=1.0, Tp=6.0), [3, 4])
+    assert not np.allclose(seeded[0].components().phase, seeded[1].components().phase)

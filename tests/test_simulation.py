@@ -212,3 +212,21 @@ def test_mean_power_window_checks(paper_config):
         res.mean_power("mechanical", t_start=20.0)
     with pytest.raises(ValueError, match="kind"):
         res.mean_power("electrical")
+
+
+def test_window_without_a_full_record_interval_raises(damper_config):
+    res = wg.simulate(damper_config, wg.RegularWave(0.4, 0.8), duration=20.0, record_dt=0.1)
+    with pytest.raises(ValueError, match="no full record interval"):
+        res.mean_power("mechanical", 10.01, 10.05)
+
+
+def test_simulator_state_refuses_to_be_stale(damper_config):
+    from wec_gym.physics.kernel import N_SERIES, N_WORK
+
+    sim = wg.Simulator(damper_config, wg.RegularWave(0.4, 0.8), horizon=10.0)
+    out_state, out_work = np.zeros((2, N_SERIES)), np.zeros((2, N_WORK))
+    sim.advance(50, np.ones(1), record_every=100, out_state=out_state, out_work=out_work)
+    with pytest.raises(RuntimeError, match="record"):
+        sim.state()
+    sim.advance(100, np.ones(1))
+    assert sim.state()["position"] == pytest.approx(sim.y[0])

@@ -22,6 +22,7 @@ from .physics import (
     ResistiveLoad,
     SeaCable,
     SimulationResult,
+    Simulator,
     WECConfig,
     simulate,
 )
@@ -50,6 +51,7 @@ __all__ = [
     "SeaState",
     "SeaStateDistribution",
     "SimulationResult",
+    "Simulator",
     "WECConfig",
     "WaveToWireEnv",
     "__version__",

@@ -25,7 +25,7 @@ from tqdm.auto import tqdm
 from .physics.config import GeneratorPTO, WECConfig
 from .physics.hydro import wavenumber
 from .physics.simulator import simulate
-from .physics.waves import IrregularWave, Wave
+from .physics.waves import IrregularWave, RealisedWave, Wave
 
 __all__ = [
     "LoadOptimum",
@@ -257,12 +257,15 @@ def optimize_load(
 
 
 def _realisations(wave: Wave, seeds: Sequence[int] | None) -> list[Wave]:
-    """One fixed wave per seed (common random numbers across evaluations)."""
-    if not isinstance(wave, IrregularWave) or seeds is None:
+    """One fixed realisation per seed, drawn once: every evaluation sees the same seas
+    (common random numbers), also when the wave has no seed or a generator as seed."""
+    if not isinstance(wave, IrregularWave):
         return [wave]
+    if seeds is None:
+        return [RealisedWave(wave.components(), wave.Tp)]
     if len(seeds) == 0:
         raise ValueError("seeds must hold at least one seed")
-    return [replace(wave, seed=int(s)) for s in seeds]
+    return [RealisedWave(replace(wave, seed=int(s)).components(), wave.Tp) for s in seeds]
 
 
 def plot_history(optimum: LoadOptimum, path: str | Path, title: str = "") -> Path:

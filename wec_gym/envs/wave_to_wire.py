@@ -354,6 +354,10 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise ValueError(
                 f"sea_state_drift must be in (-1, 10] per hour; got {sea_state_drift!r}"
             )
+        if int(n_components) != n_components or not (10 <= n_components <= 5000):
+            raise ValueError(
+                f"n_components must be an integer in [10, 5000]; got {n_components!r}"
+            )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be None or one of {self.metadata['render_modes']}; got {render_mode!r}"
@@ -457,7 +461,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._obs = self._history.reshape(-1).astype(np.float32)
         self._frames.clear()
         r_warm = float(np.sqrt(self.r_min * self.r_max))
-        n_warm = round(self.warmup / self.ctrl_dt)
+        n_warm = math.floor(self.warmup / self.ctrl_dt + 1e-9)
         for _ in range(n_warm):
             self._advance(r_warm)
         remainder = round(self.warmup / self.sim_dt) - n_warm * self.n_substeps

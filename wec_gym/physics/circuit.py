@@ -214,8 +214,8 @@ def _pattern_solution(p, b, g, v_f, y_dc, j_dc, out):  # pragma: no cover - jit
         out[2] = 0.0
         out[3] = v
         out[4] = -0.5 * (bmax + bmin) + 0.5 * v
-        # blocked terminals T_k = b_k + V_n must fit in [-V_f, V + V_f]
-        return max(0.0, (bmax - bmin) - (v + 2.0 * v_f))
+        # blocked terminals T_k = b_k + V_n must fit in [-V_f, V + V_f] (as a current)
+        return g * max(0.0, (bmax - bmin) - (v + 2.0 * v_f))
     s = m + q
     v = (j_dc + g * (b_up - m * v_f + m * ((m - q) * v_f - b_on) / s)) / (y_dc + g * m * q / s)
     v_n = (m * v + (m - q) * v_f - b_on) / s

@@ -164,9 +164,9 @@ class ExtraForce:
     Parameters
     ----------
     stiffness : float
-        Extra spring stiffness ``k`` [N/m].
+        Extra spring stiffness ``k`` [N/m]; may be negative (a softening spring).
     damping : float
-        Extra linear damping ``b`` [N s/m].
+        Extra linear damping ``b`` [N s/m]; may be negative (an energy source).
     quadratic_drag : float
         Quadratic drag coefficient ``q = rho C_d A_p / 2`` [N s^2/m^2], >= 0.
     """

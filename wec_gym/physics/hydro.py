@@ -133,6 +133,11 @@ class HydroData:
             value = float(getattr(self, name))
             if not (np.isfinite(value) and value > 0.0):
                 raise ValueError(f"{name} must be finite and > 0; got {value!r}")
+        for name in ("omega", "added_mass", "radiation_damping", "excitation"):
+            # own read-only copies: cached fits and the shared default stay consistent
+            array = np.array(getattr(self, name), dtype=complex if name == "excitation" else float)
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
 
     # ----------------------------------------------------------------- construction
     @classmethod

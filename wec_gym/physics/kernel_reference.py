@@ -45,7 +45,7 @@ def bridge_step(b, g, v_f, y_dc, j_dc, start):
         if not sign.any():
             v = j_dc / y_dc
             solution = np.array([0.0, 0.0, 0.0, v, 0.5 * v - 0.5 * (b.max() + b.min())])
-            violation = max(0.0, np.ptp(b) - v - 2 * v_f)
+            violation = g * max(0.0, np.ptp(b) - v - 2 * v_f)
         else:
             # unknowns [i_0, i_1, i_2, V, V_n]
             m = np.zeros((5, 5))

@@ -238,8 +238,13 @@ class SimulationResult:
                 f"got t_start={t_start!r}, t_end={t_end!r}"
             )
         i0 = int(np.searchsorted(self.time, t_start - 1e-9))
-        i1 = int(np.searchsorted(self.time, t_end - 1e-9))
-        return i0, min(i1, self.time.size - 1)
+        i1 = min(int(np.searchsorted(self.time, t_end - 1e-9)), self.time.size - 1)
+        if i1 <= i0:
+            raise ValueError(
+                f"window [{t_start:g}, {t_end:g}] s holds no full record interval "
+                f"(records every {self.time[1] - self.time[0]:g} s)"
+            )
+        return i0, i1
 
     def mean_power(
         self, kind: str = "mechanical", t_start: float = 0.0, t_end: float | None = None
@@ -520,6 +525,7 @@ class Simulator:
         self.work = np.zeros(N_WORK)
         self._last_state = np.zeros((1, N_SERIES))
         self._last_work = np.zeros((1, N_WORK))
+        self._state_current = True
         if self.motion is not None:
             initial_position = float(self.motion.position(np.zeros(1))[0])
             initial_velocity = float(self.motion.velocity(np.zeros(1))[0])
@@ -568,6 +574,11 @@ class Simulator:
 
     def state(self) -> dict[str, float]:
         """The last recorded values of :data:`SERIES` and the current wave elevation."""
+        if not self._state_current:
+            raise RuntimeError(
+                "the last advance() did not record its final step (n_steps was not a "
+                "multiple of record_every)"
+            )
         values = {name: float(self._last_state[0, k]) for k, name in enumerate(SERIES)}
         values["eta"] = float(self.elevation(self.time))
         return values
@@ -633,7 +644,13 @@ class Simulator:
         )  # fmt: skip
         self.commit(n_steps)
         if out_state is not self._last_state:
-            self._last_state[0] = out_state[record_start + n_steps // record_every - 1]
+            if n_steps % record_every == 0:
+                self._last_state[0] = out_state[record_start + n_steps // record_every - 1]
+                self._state_current = True
+            else:
+                self._state_current = False  # the last steps were not recorded
+        else:
+            self._state_current = True
 
 
 _EMPTY = np.zeros(0)

@@ -174,6 +174,9 @@ def jonswap_spectrum(
     """
     if not (1.0 <= gamma <= 10.0):
         raise ValueError(f"gamma must be a peak enhancement factor in [1, 10]; got {gamma!r}")
+    for name, value in (("sigma_a", sigma_a), ("sigma_b", sigma_b)):
+        if not (np.isfinite(value) and 0.0 < value <= 1.0):
+            raise ValueError(f"{name} must be a relative peak width in (0, 1]; got {value!r}")
     w = np.asarray(omega, dtype=float)
     wpk = 2.0 * np.pi / Tp
     sigma = np.where(w <= wpk, sigma_a, sigma_b)
@@ -475,7 +478,7 @@ def estimate_sea_state(
     f, density = welch(eta - eta.mean(), fs=1.0 / dt, nperseg=nperseg)
     f, density = f[1:], density[1:]
     m0 = float(np.trapezoid(density, f))
-    if m0 <= 0:
-        return hs, float("nan")
+    if not m0 > 0:
+        raise ValueError("elevation has no variance: no sea state to estimate")
     energy_period = float(np.trapezoid(density / f, f)) / m0
     return hs, energy_period / energy_period_ratio(spectrum, gamma)
