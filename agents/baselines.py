@@ -206,8 +206,9 @@ class EstimatedSeaStateAgent:
 
     Parameters
     ----------
-    table : OptimalResistanceTable
-        Sweep results for the site.
+    table : OptimalResistanceTable, optional
+        Sweep results for the site; default the shipped table
+        (:meth:`OptimalResistanceTable.default`).
     ctrl_dt : float
         The env's control interval (the spacing of the observed samples) [s].
     resistance_range : (float, float)
@@ -228,7 +229,7 @@ class EstimatedSeaStateAgent:
 
     def __init__(
         self,
-        table: OptimalResistanceTable,
+        table: OptimalResistanceTable | None = None,
         ctrl_dt: float = 0.25,
         resistance_range: tuple[float, float] = (0.5, 50.0),
         window: float = 600.0,
@@ -238,7 +239,7 @@ class EstimatedSeaStateAgent:
         spectrum: str = "pierson-moskowitz",
         initial_resistance: float | None = None,
     ) -> None:
-        self.table = table
+        self.table = OptimalResistanceTable.default() if table is None else table
         self.ctrl_dt = float(ctrl_dt)
         self.resistance_range = resistance_range
         self.window = round(window / ctrl_dt)
@@ -246,7 +247,7 @@ class EstimatedSeaStateAgent:
         self.update_every = max(1, round(update_every / ctrl_dt))
         self.elevation_index = int(elevation_index)
         self.spectrum = spectrum
-        ds = table.dataset
+        ds = self.table.dataset
         middle = float(np.exp(np.log(ds["R_opt"].values).mean()))
         self.initial_resistance = (
             middle if initial_resistance is None else float(initial_resistance)

@@ -123,3 +123,14 @@ def test_estimated_agent_updates_on_schedule():
         for _ in range(4000):  # 1000 s at 0.25 s
             agent.predict(np.array([rng.normal(0, 0.2), 0.0, 0.0], dtype=np.float32))
         assert len(agent.estimates) == pytest.approx((1000 - 100) / 30, abs=4)
+
+
+def test_shipped_table_covers_the_default_grid():
+    table = OptimalResistanceTable.default()
+    ds = table.dataset
+    assert list(ds["Hs"].values) == [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
+    assert list(ds["Tp"].values) == [4.0, 6.0, 8.0, 10.0, 12.0]
+    assert np.all((ds["R_opt"].values > 0.5) & (ds["R_opt"].values < 50.0))
+    assert ds["P_opt"].attrs["units"] == "W"
+    # the seed study's irregular sea state lies inside the grid
+    assert 1.0 < table.resistance(0.8, 2 * np.pi / 0.8) < 10.0

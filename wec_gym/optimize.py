@@ -347,6 +347,14 @@ def _sweep_one(args: tuple) -> dict[str, float]:
     }
 
 
+def _load_description(config: WECConfig) -> str:
+    """The load with its fixed parameters; R is what the sweep optimises."""
+    load = getattr(config.pto, "load", None)
+    fixed = {k: v for k, v in vars(load).items() if k != "R"} if load is not None else {}
+    extra = "".join(f", {k}={v:g}" for k, v in fixed.items() if isinstance(v, float))
+    return f"{type(load).__name__}(R optimised{extra})"
+
+
 def sweep_sea_states(
     config: WECConfig,
     Hs: Sequence[float] = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0),
@@ -434,7 +442,7 @@ def sweep_sea_states(
         data,
         coords={"Hs": ("Hs", hs_values), "Tp": ("Tp", tp_values)},
         attrs={"spectrum": spectrum, "seeds": str(list(seeds)), "duration": duration,
-               "bounds": str(tuple(bounds)), "tol": tol, "load": repr(getattr(config.pto, "load", None))},
+               "bounds": str(tuple(bounds)), "tol": tol, "load": _load_description(config)},
     )  # fmt: skip
     ds["Hs"].attrs.update(units="m", long_name="significant wave height")
     ds["Tp"].attrs.update(units="s", long_name="peak period")
