@@ -2,8 +2,11 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import wec_gym as wg
+from wec_gym.physics.circuit import PATTERN_SIGN, solve_bridge
 from wec_gym.physics.generator import active_length, flux_linkage, flux_linkage_gradient
 
 IDEAL_BRIDGE = wg.DiodeBridge(forward_voltage=0.0, on_resistance=0.0)
@@ -254,3 +257,40 @@ def test_time_step_convergence(load, wave):
         for dt in (1e-3, 1e-4)
     ]
     assert powers[0] == pytest.approx(powers[1], rel=0.01)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    b=st.lists(st.floats(-500.0, 500.0), min_size=3, max_size=3),
+    g=st.floats(0.01, 10.0),
+    v_f=st.sampled_from([0.0, 0.7, 2.0]),
+    r_load=st.floats(0.5, 50.0),
+    cap_term=st.floats(0.0, 200.0),
+    v_cap=st.floats(0.0, 300.0),
+    start=st.integers(0, 12),
+)
+def test_bridge_solution_obeys_kirchhoff_and_the_diodes(b, g, v_f, r_load, cap_term, v_cap, start):
+    """For any phase drive, the bridge step's solution has a floating neutral, the DC
+    relation, currents only in the forward direction and blocked terminals between the rails."""
+    b = np.array(b)
+    y_dc = 1.0 / r_load + cap_term
+    j_dc = cap_term * v_cap
+    out = np.empty(5)
+    pattern = solve_bridge(b, g, v_f, y_dc, j_dc, start, out)
+    i, v, v_n = out[:3], out[3], out[4]
+    sign = PATTERN_SIGN[pattern]
+    scale = 1e-9 * (np.sum(np.abs(b)) * g + 1.0)
+    assert abs(i.sum()) <= scale
+    assert np.all(i[sign == 1] >= -scale) and np.all(i[sign == -1] <= scale)
+    assert np.all(i[sign == 0] == 0.0)
+    assert i[sign == 1].sum() == pytest.approx(y_dc * v - j_dc, abs=scale * 10)
+    # each phase obeys i = g (b - T + V_n); blocked terminals lie between the rails
+    terminal = np.where(sign == 1, v + v_f, np.where(sign == -1, -v_f, b + v_n))
+    conducting = sign != 0
+    np.testing.assert_allclose(
+        i[conducting], g * (b - terminal + v_n)[conducting], atol=scale * 10
+    )
+    blocked = terminal[~conducting]
+    assert np.all(blocked >= -v_f - 1e-9 * (1 + abs(v))) and np.all(
+        blocked <= v + v_f + 1e-9 * (1 + abs(v))
+    )
