@@ -44,39 +44,17 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulate the buoy in a wave and summarise its power",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    wave = sim.add_argument_group("wave")
-    wave.add_argument("--wave", choices=["regular", "irregular"], default="regular")
-    wave.add_argument("--height", type=_positive, default=0.8, help="regular wave height H [m]")
-    wave.add_argument(
-        "--omega", type=_positive, default=0.8, help="regular wave frequency [rad/s]"
-    )
-    wave.add_argument("--hs", type=_positive, default=0.8, help="significant wave height [m]")
-    wave.add_argument("--tp", type=_positive, default=2 * np.pi / 0.8, help="peak period [s]")
-    wave.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
-    wave.add_argument("--gamma", type=_positive, default=3.3, help="JONSWAP peak enhancement [-]")
-    wave.add_argument("--seed", type=int, default=1, help="seed of the wave phases")
+    _add_sea_state_arguments(sim)
     run = sim.add_argument_group("run")
     run.add_argument("--duration", type=_positive, default=300.0, help="simulated time [s]")
     run.add_argument("--dt", type=_positive, default=1e-3, help="time step [s]")
     run.add_argument("--record-dt", type=_positive, default=0.01, help="output sample spacing [s]")
     run.add_argument("--t-start", type=_non_negative, default=None,
                      help="start of the averaging window [s] (default: a third of the run)")  # fmt: skip
+    _add_load_arguments(sim)
     pto = sim.add_argument_group("power take-off")
     pto.add_argument("--pto", choices=["generator", "damper"], default="generator",
                      help="generator chain (seed study) or a linear mechanical damper")  # fmt: skip
-    pto.add_argument(
-        "--load",
-        choices=["A", "B", "C", "ac"],
-        default="A",
-        help="A: resistor; B: R parallel C; C: C parallel (R + source E); ac: three-phase "
-        "resistive load without rectifier",
-    )
-    pto.add_argument("--resistance", type=_positive, default=3.0, help="load resistance R [ohm]")
-    pto.add_argument("--capacitance", type=_positive, default=0.06, help="DC capacitance C [F]")
-    pto.add_argument("--source-voltage", type=_non_negative, default=100.0,
-                     help="Load C source voltage E [V]")  # fmt: skip
-    pto.add_argument("--connection", choices=["star", "delta"], default="delta",
-                     help="connection of the AC load")  # fmt: skip
     pto.add_argument("--damping", type=_non_negative, default=4.0e4,
                      help="linear damper c [N s/m] (with --pto damper)")  # fmt: skip
     out = sim.add_argument_group("output")
@@ -241,43 +219,16 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from . import (
-        ACResistiveLoad,
-        BatteryLoad,
-        IrregularWave,
-        LinearDamperPTO,
-        RCLoad,
-        RegularWave,
-        ResistiveLoad,
-        WECConfig,
-        simulate,
-    )
-    from .physics.waves import Wave
+    from .physics.config import LinearDamperPTO, WECConfig
+    from .physics.simulator import simulate
 
-    wave: Wave
-    if args.wave == "regular":
-        wave = RegularWave(amplitude=args.height / 2, omega=args.omega)
-        label = f"regular wave H = {args.height:g} m, omega = {args.omega:g} rad/s"
-    else:
-        wave = IrregularWave(
-            Hs=args.hs, Tp=args.tp, spectrum=args.spectrum, gamma=args.gamma, seed=args.seed
-        )
-        label = f"{args.spectrum} sea Hs = {args.hs:g} m, Tp = {args.tp:.3g} s, seed {args.seed}"
+    wave, label = _wave(args)
     config = WECConfig.paper()
     if args.pto == "damper":
         config = config.with_pto(LinearDamperPTO(c=args.damping))
         pto_label = f"linear damper c = {args.damping:g} N s/m"
     else:
-        r, c, e = args.resistance, args.capacitance, args.source_voltage
-        load: ResistiveLoad | RCLoad | BatteryLoad | ACResistiveLoad
-        if args.load == "A":
-            load = ResistiveLoad(R=r)
-        elif args.load == "B":
-            load = RCLoad(R=r, C=c)
-        elif args.load == "C":
-            load = BatteryLoad(R=r, C=c, E=e)
-        else:
-            load = ACResistiveLoad(R=r, connection=args.connection)
+        load = _load(args, args.resistance)
         config = config.with_load(load)
         pto_label = f"generator with {load}"
     started = time.perf_counter()
