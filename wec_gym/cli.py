@@ -168,16 +168,11 @@ def _wave(args: argparse.Namespace):
 
 
 def _load(args: argparse.Namespace, resistance: float):
-    from .physics.circuit import ACResistiveLoad, BatteryLoad, RCLoad, ResistiveLoad
+    from .physics.circuit import ACResistiveLoad, dc_load
 
-    r, c, e = resistance, args.capacitance, args.source_voltage
-    if args.load == "A":
-        return ResistiveLoad(R=r)
-    if args.load == "B":
-        return RCLoad(R=r, C=c)
-    if args.load == "C":
-        return BatteryLoad(R=r, C=c, E=e)
-    return ACResistiveLoad(R=r, connection=args.connection)
+    if args.load == "ac":
+        return ACResistiveLoad(R=resistance, connection=args.connection)
+    return dc_load(args.load, resistance, args.capacitance, args.source_voltage)
 
 
 def _optimize(args: argparse.Namespace) -> int:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from .physics.circuit import BatteryLoad, RCLoad, ResistiveLoad
+from .physics.circuit import ResistiveLoad, dc_load
 from .physics.config import WECConfig
 from .physics.frequency_domain import heave_response, optimal_passive_damping
 from .physics.simulator import simulate
@@ -50,16 +50,6 @@ class _Row:
     load_power: float
     mechanical_power: float
     load_power_double_amplitude: float
-
-
-def _load(kind: str, R: float, C: float | None, E: float | None):
-    if kind == "A":
-        return ResistiveLoad(R=R)
-    if kind == "B":
-        assert C is not None
-        return RCLoad(R=R, C=C)
-    assert C is not None and E is not None
-    return BatteryLoad(R=R, C=C, E=E)
 
 
 def _pyplot():
@@ -111,7 +101,7 @@ def reproduce_seed_study(
     n_runs = len(SEED_TABLE_1) + len(sweep_r) + 1
     with tqdm(total=n_runs, disable=not progress, desc="seed cases", unit="run") as bar:
         for kind, R, C, E, seed_power in SEED_TABLE_1:
-            config = paper.with_load(_load(kind, R, C, E))
+            config = paper.with_load(dc_load(kind, R, C, E))
             res = simulate(config, wave, duration, record_dt=0.01)
             if (kind, R) == ("A", 2.0):  # equivalent linear damping of the generator chain
                 speed = res.velocity[res.time >= t_avg]

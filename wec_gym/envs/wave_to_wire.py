@@ -13,6 +13,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from ..physics.checks import require_time_step, steps_per_interval
 from ..physics.circuit import ACResistiveLoad
 from ..physics.config import GeneratorPTO, WECConfig
 from ..physics.kernel import SERIES, WORK_TERMS, wave_to_wire_run
@@ -323,13 +324,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise TypeError(
                 f"sea_state must be a SeaState or SeaStateDistribution; got {type(sea_state).__name__}"
             )
-        if not (np.isfinite(sim_dt) and 1e-5 <= sim_dt <= 0.1):
-            raise ValueError(f"sim_dt must be in [1e-5, 0.1] s; got {sim_dt!r}")
-        ratio = ctrl_dt / sim_dt
-        if not (np.isfinite(ratio) and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
-            raise ValueError(
-                f"ctrl_dt must be a whole multiple of sim_dt = {sim_dt:g} s; got ctrl_dt = {ctrl_dt!r} s"
-            )
+        require_time_step("sim_dt", sim_dt)
+        n_substeps = steps_per_interval("ctrl_dt", ctrl_dt, "sim_dt", sim_dt)
         r_min, r_max = (float(r) for r in resistance_range)
         if not (np.isfinite(r_min) and np.isfinite(r_max) and 0 < r_min < r_max <= 1e6):
             raise ValueError(
@@ -363,7 +359,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 f"render_mode must be None or one of {self.metadata['render_modes']}; got {render_mode!r}"
             )
         self.ctrl_dt, self.sim_dt = float(ctrl_dt), float(sim_dt)
-        self.n_substeps = round(ratio)
+        self.n_substeps = n_substeps
         self.r_min, self.r_max = r_min, r_max
         self.reward_scale = float(reward_scale)
         self.observations = tuple(observations)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["require_in_range"]
+__all__ = ["require_in_range", "require_time_step", "steps_per_interval"]
 
 
 def require_in_range(
@@ -32,3 +32,27 @@ def require_in_range(
     if not ok:
         bracket = "(" if low_open else "["
         raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
+
+
+def require_time_step(name: str, dt: float) -> None:
+    """Raise ValueError unless ``dt`` is a usable integration step, 1e-5 to 0.1 s."""
+    if not (np.isfinite(dt) and 1e-5 <= dt <= 0.1):
+        raise ValueError(f"{name} must be a time step in [1e-5, 0.1] s; got {dt!r}")
+
+
+def steps_per_interval(name: str, interval: float, step_name: str, step: float) -> int:
+    """Number of steps of ``step`` in ``interval``; ValueError unless it is whole and >= 1.
+
+    Parameters
+    ----------
+    name, step_name : str
+        Parameter names for the message.
+    interval, step : float
+        The interval and the step [s].
+    """
+    ratio = interval / step
+    if not (np.isfinite(ratio) and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
+        raise ValueError(
+            f"{name} must be a whole multiple of {step_name} = {step:g} s; got {interval!r} s"
+        )
+    return round(ratio)

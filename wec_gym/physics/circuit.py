@@ -46,6 +46,7 @@ __all__ = [
     "DiodeBridge",
     "RCLoad",
     "ResistiveLoad",
+    "dc_load",
     "solve_bridge",
 ]
 
@@ -280,3 +281,28 @@ def solve_bridge(b, g, v_f, y_dc, j_dc, start, out):  # pragma: no cover - jit
             if violation <= tol:
                 break
     return best
+
+
+def dc_load(kind: str, R: float, C: float | None = None, E: float | None = None) -> DCLoad:
+    """The seed study's DC load by its letter: ``"A"`` R, ``"B"`` R || C, ``"C"`` C || (R + E).
+
+    Parameters
+    ----------
+    kind : {"A", "B", "C"}
+        Load type of the seed study (Fig. 6).
+    R : float
+        Load resistance [ohm].
+    C : float, optional
+        DC-link capacitance [F] (B and C).
+    E : float, optional
+        Source voltage [V] (C).
+    """
+    if kind == "A":
+        return ResistiveLoad(R=R)
+    if kind == "B" and C is not None:
+        return RCLoad(R=R, C=C)
+    if kind == "C" and C is not None and E is not None:
+        return BatteryLoad(R=R, C=C, E=E)
+    raise ValueError(
+        f"kind must be 'A' (R), 'B' (R and C) or 'C' (R, C and E); got kind={kind!r}, C={C!r}, E={E!r}"
+    )

@@ -13,6 +13,7 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from tqdm.auto import tqdm
 
+from .checks import require_time_step, steps_per_interval
 from .circuit import ACResistiveLoad, BatteryLoad, RCLoad, ResistiveLoad
 from .config import GeneratorPTO, WECConfig
 from .kernel import (
@@ -346,16 +347,10 @@ class SimulationResult:
 
 
 def _check_step(duration: float, dt: float, record_dt: float | None) -> int:
-    if not (np.isfinite(dt) and 1e-5 <= dt <= 0.1):
-        raise ValueError(f"dt must be a time step in [1e-5, 0.1] s; got {dt!r}")
+    require_time_step("dt", dt)
     if not (np.isfinite(duration) and dt <= duration <= 1e6):
         raise ValueError(f"duration must be in [dt, 1e6] s; got {duration!r}")
-    if record_dt is None:
-        return 1
-    ratio = record_dt / dt
-    if not (np.isfinite(ratio) and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
-        raise ValueError(f"record_dt must be a whole multiple of dt = {dt:g} s; got {record_dt!r}")
-    return round(ratio)
+    return 1 if record_dt is None else steps_per_interval("record_dt", record_dt, "dt", dt)
 
 
 def _resistance_schedule(
@@ -549,8 +544,6 @@ class Simulator:
         self.elevation = HermiteTable.from_harmonics(
             omega, self.components.complex_amplitude, t_end, envelope=self._envelope, t0=t0
         )
-        if hasattr(self, "radiation"):
-            self._pack_arguments()
 
     def _pack_arguments(self) -> None:
         """The kernel arguments that change only with the wave table."""
@@ -589,6 +582,7 @@ class Simulator:
         t_end = (self.step_index + n_steps) * self.dt
         if t_end + self.dt > self.excitation.t_end:
             self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
+            self._pack_arguments()
 
     def commit(self, n_steps: int) -> None:
         """Account for ``n_steps`` steps taken by the kernel; raise if the state diverged."""
