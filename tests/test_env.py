@@ -156,7 +156,7 @@ def test_more_observations_and_history():
 def test_sea_state_distribution_and_drift():
     dist = wg.SeaStateDistribution.scatter(Hs=(0.5, 2.0), Tp=(5.0, 9.0))
     env = WaveToWireEnv(sea_state=dist, sea_state_drift=1.0, **FAST)
-    drawn = {env.reset(seed=s)[1]["sea_state"][:2] for s in range(20)}
+    drawn = {(sea.Hs, sea.Tp) for sea in (env.reset(seed=s)[1]["sea_state"] for s in range(20))}
     assert drawn == {(0.5, 5.0), (0.5, 9.0), (2.0, 5.0), (2.0, 9.0)}
     with pytest.raises(ValueError, match="weights"):
         wg.SeaStateDistribution(dist.sea_states, weights=(1.0, -1.0, 1.0, 1.0))

@@ -221,12 +221,13 @@ def test_window_without_a_full_record_interval_raises(damper_config):
 
 
 def test_simulator_state_refuses_to_be_stale(damper_config):
-    from wec_gym.physics.kernel import N_SERIES, N_WORK
+    from wec_gym.physics.kernel_interface import HEAVE, Recording
 
     sim = wg.Simulator(damper_config, wg.RegularWave(0.4, 0.8), horizon=10.0)
-    out_state, out_work = np.zeros((2, N_SERIES)), np.zeros((2, N_WORK))
-    sim.advance(50, np.ones(1), record_every=100, out_state=out_state, out_work=out_work)
+    sim.advance(50, np.ones(1), record=Recording.rows(2, every=100))
     with pytest.raises(RuntimeError, match="record"):
         sim.state()
     sim.advance(100, np.ones(1))
-    assert sim.state()["position"] == pytest.approx(sim.y[0])
+    assert sim.state()["position"] == pytest.approx(sim.plant_state.mechanical[HEAVE])
+    with pytest.raises(ValueError, match="record must have"):
+        sim.advance(100, np.ones(1), record=Recording.rows(2, every=10))

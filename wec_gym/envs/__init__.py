@@ -7,20 +7,21 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from .wave_to_wire import (
-    OBSERVABLES,
-    SeaState,
-    SeaStateDistribution,
-    WaveToWireEnv,
-    action_to_resistance,
-    resistance_to_action,
-)
+from .config import EnvConfig
+from .observations import OBSERVABLES, Observable, ObservationLayout
+from .sea_states import SeaState, SeaStateDistribution
+from .wave_to_wire import WaveToWireEnv, action_to_resistance, resistance_to_action
+from .wrappers import SeaStateObservation
 
 __all__ = [
     "ENV_ID",
     "OBSERVABLES",
+    "EnvConfig",
+    "Observable",
+    "ObservationLayout",
     "SeaState",
     "SeaStateDistribution",
+    "SeaStateObservation",
     "WaveToWireEnv",
     "action_to_resistance",
     "register",

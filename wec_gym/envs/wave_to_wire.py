@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -13,16 +12,31 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from ..physics.checks import require_time_step, steps_per_interval
-from ..physics.circuit import ACResistiveLoad
-from ..physics.config import GeneratorPTO, WECConfig
-from ..physics.kernel import SERIES, WORK_TERMS, wave_to_wire_run
-from ..physics.signals import hermite_read
+from ..physics.kernel_interface import (
+    DC_VOLTAGE,
+    LOAD_ENERGY,
+    POSITION,
+    PTO_WORK,
+    WORK_TERMS,
+    compiled_entry,
+)
 from ..physics.simulator import Simulator
-from ..physics.waves import IrregularWave, RealisedWave
+from ..physics.waves import RealisedWave
+from .config import EnvConfig
+from .observations import (
+    DEFAULT_OBSERVATIONS,
+    OBSERVABLES,
+    SOURCE_ETA,
+    SOURCE_RESISTANCE,
+    ObservationLayout,
+)
+from .sea_states import SeaState, SeaStateDistribution
 
 __all__ = [
+    "DEFAULT_OBSERVATIONS",
     "OBSERVABLES",
+    "EnvConfig",
+    "ObservationLayout",
     "SeaState",
     "SeaStateDistribution",
     "WaveToWireEnv",
@@ -46,125 +60,28 @@ def resistance_to_action(resistance: float, r_min: float, r_max: float) -> float
     return min(max(a, -1.0), 1.0)
 
 
-#: Signals the observation can hold: scale bringing each to order one [unit], unit, and
-#: the bounds of the scaled value in the observation space (values beyond are clipped).
-OBSERVABLES = {
-    "eta": (1.0, "m", -20.0, 20.0),
-    "velocity": (1.0, "m/s", -20.0, 20.0),
-    "dc_voltage": (100.0, "V", 0.0, 100.0),
-    "position": (1.0, "m", -20.0, 20.0),
-    "resistance": (1.0, "action units", -1.0, 1.0),
-    "dc_current": (50.0, "A", 0.0, 100.0),
-}
-DEFAULT_OBSERVATIONS = ("eta", "velocity", "dc_voltage")
-_SERIES_COLUMN = {name: SERIES.index(series) for name, series in [
-    ("velocity", "velocity"), ("dc_voltage", "dc_voltage"), ("position", "position"),
-    ("dc_current", "dc_current"),
-]}  # fmt: skip
-
-
-@dataclass(frozen=True)
-class SeaState:
-    """A sea state: significant wave height, peak period and spectrum.
-
-    Parameters
-    ----------
-    Hs : float
-        Significant wave height [m].
-    Tp : float
-        Peak period [s].
-    spectrum : {"pierson-moskowitz", "jonswap", "bretschneider"}
-        Spectrum shape.
-    gamma : float
-        JONSWAP peak enhancement [-].
-    """
-
-    Hs: float = 0.8
-    Tp: float = 2 * np.pi / 0.8
-    spectrum: str = "pierson-moskowitz"
-    gamma: float = 3.3
-
-    def __post_init__(self) -> None:
-        # IrregularWave validates Hs, Tp, spectrum and gamma with clear messages
-        IrregularWave(Hs=self.Hs, Tp=self.Tp, spectrum=self.spectrum, gamma=self.gamma)  # type: ignore[arg-type]
-
-    def wave(self, n_components: int) -> IrregularWave:
-        """The irregular wave of this sea state (phases drawn later from the env's RNG)."""
-        return IrregularWave(
-            Hs=self.Hs, Tp=self.Tp, spectrum=self.spectrum, gamma=self.gamma,  # type: ignore[arg-type]
-            n_components=n_components,
-        )  # fmt: skip
-
-
-@dataclass(frozen=True)
-class SeaStateDistribution:
-    """A small scatter of sea states with weights; one is drawn at every reset.
-
-    Parameters
-    ----------
-    sea_states : tuple of SeaState
-        The sea states.
-    weights : tuple of float, optional
-        Relative occurrence of each [-]; default equal.
-    """
-
-    sea_states: tuple[SeaState, ...]
-    weights: tuple[float, ...] | None = None
-
-    def __post_init__(self) -> None:
-        if len(self.sea_states) == 0:
-            raise ValueError("sea_states must hold at least one SeaState")
-        if self.weights is not None:
-            w = np.asarray(self.weights, dtype=float)
-            if (
-                w.shape != (len(self.sea_states),)
-                or np.any(~np.isfinite(w))
-                or np.any(w < 0)
-                or w.sum() <= 0
-            ):
-                raise ValueError(
-                    f"weights must be {len(self.sea_states)} finite values >= 0 with a positive sum; "
-                    f"got {self.weights!r}"
-                )
-
-    @classmethod
-    def scatter(
-        cls, Hs: tuple[float, ...], Tp: tuple[float, ...], spectrum: str = "pierson-moskowitz"
-    ) -> SeaStateDistribution:
-        """Every combination of the given heights [m] and periods [s], equally weighted."""
-        return cls(tuple(SeaState(h, t, spectrum) for h in Hs for t in Tp))
-
-    def draw(self, rng: np.random.Generator) -> SeaState:
-        """One sea state, drawn with the weights."""
-        p = None
-        if self.weights is not None:
-            w = np.asarray(self.weights, dtype=float)
-            p = w / w.sum()
-        return self.sea_states[int(rng.choice(len(self.sea_states), p=p))]
-
-
 @nb.njit(cache=True)
 def _push_sample(
-    history, last, eta_t0, eta_h, eta_value, eta_slope, t, resistance, columns, scales, low, high
+    history, series, eta, resistance, sources, scales, low, high
 ):  # pragma: no cover - jit
     """Shift ``history`` up one row, fill its last row with the scaled signals, and return
     the flat float32 observation clipped to ``[low, high]``.
 
-    ``columns[k]`` indexes the kernel's SERIES, or is -1 for the elevation and -2 for the
-    resistance in action units.
+    ``sources[k]`` indexes ``series`` (the kernel's SERIES), or is ``SOURCE_ETA`` for the
+    elevation and ``SOURCE_RESISTANCE`` for the resistance in action units.
     """
     n_rows = history.shape[0]
     for i in range(n_rows - 1):
         for k in range(history.shape[1]):
             history[i, k] = history[i + 1, k]
-    for k in range(columns.shape[0]):
-        c = columns[k]
-        if c == -1:
-            value = hermite_read(eta_t0, eta_h, eta_value, eta_slope, t)
-        elif c == -2:
+    for k in range(sources.shape[0]):
+        c = sources[k]
+        if c == SOURCE_ETA:
+            value = eta
+        elif c == SOURCE_RESISTANCE:
             value = resistance
         else:
-            value = last[c]
+            value = series[c]
         history[n_rows - 1, k] = value / scales[k]
     flat = history.ravel()
     out = np.empty(flat.shape[0], dtype=np.float32)
@@ -173,29 +90,7 @@ def _push_sample(
     return out
 
 
-@nb.njit(cache=True)
-def _control_interval(
-    y, elec, work, step0, dt, n_steps, mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value,
-    exc_slope, pto_kind, gen, circ, load_kind, load, resistance, last_state, last_work,
-    history, eta_t0, eta_h, eta_value, eta_slope, resistance_action, columns, scales, low,
-    high, work_delta,
-):  # fmt: skip  # pragma: no cover - jit
-    """One control interval in one compiled call: the kernel, the interval's work
-    integrals into ``work_delta`` [J], and the new observation (as :func:`_push_sample`)."""
-    for k in range(work.shape[0]):
-        work_delta[k] = work[k]
-    no_motion = np.zeros(0)
-    wave_to_wire_run(
-        y, elec, work, step0, dt, n_steps, n_steps, 0, mech, ss_a, ss_b, ss_c, exc_t0, exc_h,
-        exc_value, exc_slope, no_motion, no_motion, pto_kind, gen, circ, load_kind, load,
-        resistance, last_state, last_work,
-    )  # fmt: skip
-    for k in range(work.shape[0]):
-        work_delta[k] = work[k] - work_delta[k]
-    return _push_sample(
-        history, last_state[0], eta_t0, eta_h, eta_value, eta_slope, (step0 + n_steps) * dt,
-        resistance_action, columns, scales, low, high,
-    )  # fmt: skip
+_FIELDS = tuple(EnvConfig.__dataclass_fields__)
 
 
 class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -228,7 +123,10 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     ``Box(low, high, (k * n,), float32)``: the last ``history`` = k samples (one per
     control interval, oldest first) of the n ``observations``, each divided by its scale
-    and clipped to the bounds (which lie far outside normal operation):
+    and clipped to the bounds (which lie far outside normal operation). Sample ``j``
+    (0 the oldest) of signal ``k`` sits at ``j * n + k``;
+    ``env.observation_index(name, lag)`` gives the position of the sample ``lag``
+    intervals before the newest, and ``env.observation_layout`` the whole layout:
 
     | Signal | Scale | Unit | Bounds (scaled) | Default |
     |--------|-------|------|-----------------|---------|
@@ -246,7 +144,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     (``"load_energy"``, ``"pto_work"``, ``"excitation_work"``, ``"radiated_energy"``,
     ``"stator_copper_loss"``, ``"cable_copper_loss"``, ``"diode_loss"``, ``"emf_work"``,
     ``"extra_work"``), ``"mean_load_power"`` and ``"mean_mechanical_power"`` in W,
-    ``"resistance"`` in ohm, ``"time"`` in s and ``"sea_state"`` (Hs [m], Tp [s], spectrum).
+    ``"resistance"`` in ohm, ``"time"`` in s and ``"sea_state"`` (the episode's
+    :class:`SeaState`; ``reset`` returns ``"sea_state"`` and ``"time"`` too).
 
     ## Starting state
 
@@ -264,6 +163,10 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     raises ``FloatingPointError`` rather than returning NaN.
 
     ## Arguments
+
+    The fields of :class:`EnvConfig`, passed one by one (also through
+    ``gymnasium.make``) or together as ``env_config`` (an ``EnvConfig`` or its
+    ``to_dict()``), and ``render_mode``:
 
     | Argument | Default | Meaning |
     |----------|---------|---------|
@@ -283,7 +186,9 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     ## Version history
 
-    - v0: initial release.
+    - v0: initial release; the configuration object, observation layout and
+      ``info["sea_state"]`` as a ``SeaState`` came later within v0, with the same
+      dynamics and rewards.
 
     ## Example
 
@@ -298,98 +203,55 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     def __init__(
         self,
-        config: WECConfig | None = None,
-        sea_state: SeaState | SeaStateDistribution | None = None,
-        ctrl_dt: float = 0.25,
-        sim_dt: float = 1e-3,
-        resistance_range: tuple[float, float] = (0.5, 50.0),
-        reward_scale: float = 1e-3,
-        observations: tuple[str, ...] = DEFAULT_OBSERVATIONS,
-        history: int = 1,
-        warmup: float = 60.0,
-        episode_duration: float = 300.0,
-        sea_state_drift: float = 0.0,
-        n_components: int = 200,
+        env_config: EnvConfig | dict[str, Any] | None = None,
         render_mode: str | None = None,
+        **fields: Any,
     ) -> None:
-        self.config = WECConfig.paper() if config is None else config
-        if not isinstance(self.config.pto, GeneratorPTO) or isinstance(
-            self.config.pto.load, ACResistiveLoad
-        ):
-            raise ValueError(
-                "config.pto must be a GeneratorPTO with a DC load (ResistiveLoad, RCLoad or BatteryLoad)"
-            )
-        self.sea_state = SeaState() if sea_state is None else sea_state
-        if not isinstance(self.sea_state, (SeaState, SeaStateDistribution)):
+        unknown = sorted(set(fields) - set(_FIELDS))
+        if unknown:
             raise TypeError(
-                f"sea_state must be a SeaState or SeaStateDistribution; got {type(sea_state).__name__}"
+                f"WaveToWireEnv got unknown arguments {unknown}; the arguments are "
+                f"{list(_FIELDS)}, env_config and render_mode"
             )
-        require_time_step("sim_dt", sim_dt)
-        n_substeps = steps_per_interval("ctrl_dt", ctrl_dt, "sim_dt", sim_dt)
-        r_min, r_max = (float(r) for r in resistance_range)
-        if not (np.isfinite(r_min) and np.isfinite(r_max) and 0 < r_min < r_max <= 1e6):
-            raise ValueError(
-                f"resistance_range must be (R_min, R_max) with 0 < R_min < R_max <= 1e6 ohm; got {resistance_range!r}"
+        if isinstance(env_config, dict):
+            env_config = EnvConfig.from_dict(env_config)
+        if env_config is None:
+            env_config = EnvConfig(**fields)
+        elif not isinstance(env_config, EnvConfig):
+            raise TypeError(
+                f"env_config must be an EnvConfig or its to_dict(); got {type(env_config).__name__}"
             )
-        if not (np.isfinite(reward_scale) and reward_scale > 0):
-            raise ValueError(f"reward_scale must be finite and > 0; got {reward_scale!r}")
-        unknown = [name for name in observations if name not in OBSERVABLES]
-        if unknown or len(observations) == 0:
-            raise ValueError(
-                f"observations must be a non-empty subset of {sorted(OBSERVABLES)}; got {observations!r}"
-            )
-        if int(history) != history or not (1 <= history <= 1000):
-            raise ValueError(f"history must be an integer in [1, 1000]; got {history!r}")
-        if not (np.isfinite(warmup) and 0 <= warmup <= 3600):
-            raise ValueError(f"warmup must be in [0, 3600] s; got {warmup!r}")
-        if not (np.isfinite(episode_duration) and ctrl_dt <= episode_duration <= 1e5):
-            raise ValueError(
-                f"episode_duration must be in [ctrl_dt, 1e5] s; got {episode_duration!r}"
-            )
-        if not (np.isfinite(sea_state_drift) and -1 < sea_state_drift <= 10):
-            raise ValueError(
-                f"sea_state_drift must be in (-1, 10] per hour; got {sea_state_drift!r}"
-            )
-        if int(n_components) != n_components or not (10 <= n_components <= 5000):
-            raise ValueError(
-                f"n_components must be an integer in [10, 5000]; got {n_components!r}"
-            )
+        elif fields:
+            env_config = env_config.replace(**fields)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be None or one of {self.metadata['render_modes']}; got {render_mode!r}"
             )
-        self.ctrl_dt, self.sim_dt = float(ctrl_dt), float(sim_dt)
-        self.n_substeps = n_substeps
-        self.r_min, self.r_max = r_min, r_max
-        self.reward_scale = float(reward_scale)
-        self.observations = tuple(observations)
-        self.history = int(history)
-        self.warmup = float(warmup)
-        self.episode_duration = float(episode_duration)
-        self.sea_state_drift = float(sea_state_drift)
-        self.n_components = int(n_components)
+        cfg = self.env_config = env_config
+        self.config = cfg.config
+        self.sea_state = cfg.sea_state
+        self.ctrl_dt, self.sim_dt = cfg.ctrl_dt, cfg.sim_dt
+        self.n_substeps = cfg.n_substeps
+        self.r_min, self.r_max = cfg.resistance_range
+        self.reward_scale = cfg.reward_scale
+        self.observations, self.history = cfg.observations, cfg.history
+        self.warmup, self.episode_duration = cfg.warmup, cfg.episode_duration
+        self.sea_state_drift, self.n_components = cfg.sea_state_drift, cfg.n_components
         self.render_mode = render_mode
+        self.observation_layout = layout = cfg.observation_layout
         self.action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        n_obs = len(self.observations) * self.history
-        low = np.tile([OBSERVABLES[name][2] for name in self.observations], self.history)
-        high = np.tile([OBSERVABLES[name][3] for name in self.observations], self.history)
+        self._low, self._high = layout.bounds()
         self.observation_space = spaces.Box(
-            low.astype(np.float32), high.astype(np.float32), shape=(n_obs,), dtype=np.float32
+            self._low, self._high, shape=(layout.size,), dtype=np.float32
         )
-        self._scales = np.array([OBSERVABLES[name][0] for name in self.observations])
-        self._low, self._high = low.astype(np.float32), high.astype(np.float32)
-        # the sampled signals: the kernel's SERIES, then elevation and resistance
-        column = {"eta": -1, "resistance": -2, **_SERIES_COLUMN}
-        self._columns = np.array([column[name] for name in self.observations], dtype=np.int64)
+        self._scales = layout.scales()
+        self._sources = layout.sources()
         self._history = np.zeros((self.history, len(self.observations)))
-        self._obs = np.zeros(n_obs, dtype=np.float32)
-        self._work_delta = np.zeros(len(WORK_TERMS))
-        self._resistance = np.ones(1)
-        self._load_column = WORK_TERMS.index("load_energy")
-        self._pto_column = WORK_TERMS.index("pto_work")
+        self._obs = np.zeros(layout.size, dtype=np.float32)
+        self._push: Any = None
         self.simulator: Simulator | None = None
         self.current_sea_state: SeaState | None = None
-        self._frames: deque[tuple[float, ...]] = deque(maxlen=max(1, round(60.0 / ctrl_dt)))
+        self._frames: deque[tuple[float, ...]] = deque(maxlen=max(1, round(60.0 / self.ctrl_dt)))
 
     # ------------------------------------------------------------------ helpers
     def resistance_of(self, action: float) -> float:
@@ -400,37 +262,28 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         """Action in [-1, 1] that gives ``resistance`` [ohm] (inside the range)."""
         return resistance_to_action(resistance, self.r_min, self.r_max)
 
-    def _sample(self) -> None:
-        """Shift the history by one sample, write the newest values, keep the observation."""
-        sim = self.simulator
-        assert sim is not None
-        eta = sim.elevation
-        resistance_action = resistance_to_action(self._resistance[0], self.r_min, self.r_max)
-        self._obs = _push_sample(
-            self._history, sim._last_state[0], eta.t0, eta.h, eta.value, eta.slope, sim.time,
-            resistance_action, self._columns, self._scales, self._low, self._high,
-        )  # fmt: skip
+    def observation_index(self, name: str, lag: int = 0) -> int:
+        """Position in the observation of ``name``'s sample ``lag`` intervals before the newest.
 
-    def _observation(self) -> NDArray[np.float32]:
-        return self._obs.copy()
+        Parameters
+        ----------
+        name : str
+            An observed signal (see the observation table).
+        lag : int
+            0 for the newest sample, up to ``history - 1``.
+        """
+        return self.observation_layout.index(name, lag)
 
-    def _advance(self, resistance: float) -> NDArray[np.float64]:
-        """One control interval; returns the interval's work integrals [J]."""
-        sim = self.simulator
-        assert sim is not None
-        self._resistance[0] = resistance
-        n = self.n_substeps
-        sim.prepare(n)
-        eta = sim.elevation
-        self._obs = _control_interval(
-            sim.y, sim.elec, sim.work, sim.step_index, sim.dt, n, *sim.model_arguments,
-            *sim.pto_arguments, self._resistance, sim._last_state, sim._last_work,
-            self._history, eta.t0, eta.h, eta.value, eta.slope,
-            resistance_to_action(resistance, self.r_min, self.r_max), self._columns,
-            self._scales, self._low, self._high, self._work_delta,
+    def _sample(self, series: NDArray[np.float64], eta: float, resistance: float) -> None:
+        """Shift the history by one sample and write the newest values."""
+        arguments = (
+            self._history, series, float(eta),
+            resistance_to_action(resistance, self.r_min, self.r_max), self._sources,
+            self._scales, self._low, self._high,
         )  # fmt: skip
-        sim.commit(n)
-        return self._work_delta
+        if self._push is None:
+            self._push = compiled_entry(_push_sample, *arguments)
+        self._obs = self._push(*arguments)
 
     # ------------------------------------------------------------------ Env API
     def reset(
@@ -446,7 +299,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         )
         self.current_sea_state = sea
         components = sea.wave(self.n_components).components(rng)
-        self.simulator = Simulator(
+        sim = self.simulator = Simulator(
             self.config,
             RealisedWave(components, sea.Tp),
             self.sim_dt,
@@ -459,23 +312,21 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         r_warm = float(np.sqrt(self.r_min * self.r_max))
         n_warm = math.floor(self.warmup / self.ctrl_dt + 1e-9)
         for _ in range(n_warm):
-            self._advance(r_warm)
+            interval = sim.run_interval(self.n_substeps, r_warm)
+            self._sample(interval.series, interval.eta, r_warm)
         remainder = round(self.warmup / self.sim_dt) - n_warm * self.n_substeps
         if remainder > 0:
-            self._resistance[0] = r_warm
-            self.simulator.advance(remainder, self._resistance)
+            sim.advance(remainder, np.array([r_warm]))
         if n_warm == 0 or remainder > 0:
-            self._sample()
-        return self._observation(), {
-            "sea_state": (sea.Hs, sea.Tp, sea.spectrum),
-            "time": self.simulator.time,
-        }
+            self._sample(sim.last_series, float(sim.elevation(sim.time)), r_warm)
+        return self._obs.copy(), {"sea_state": sea, "time": sim.time}
 
     def step(
         self, action: NDArray[np.float32]
     ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Hold the resistance of ``action`` for ``ctrl_dt`` and return the load energy."""
-        if self.simulator is None:
+        sim = self.simulator
+        if sim is None:
             raise RuntimeError("call reset() before step()")
         try:
             (element,) = np.ravel(action)
@@ -487,38 +338,38 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if not math.isfinite(value):
             raise ValueError(f"action must be one finite value in [-1, 1]; got {action!r}")
         resistance = self.resistance_of(value)
-        work = self._advance(resistance)
-        load_energy = float(work[self._load_column])
-        info: dict[str, Any] = dict(zip(WORK_TERMS, work.tolist(), strict=True))
+        interval = sim.run_interval(self.n_substeps, resistance)
+        self._sample(interval.series, interval.eta, resistance)
+        work = interval.work.tolist()
+        load_energy = work[LOAD_ENERGY]
+        info: dict[str, Any] = dict(zip(WORK_TERMS, work, strict=True))
         info["mean_load_power"] = load_energy / self.ctrl_dt
-        info["mean_mechanical_power"] = float(work[self._pto_column]) / self.ctrl_dt
+        info["mean_mechanical_power"] = work[PTO_WORK] / self.ctrl_dt
         info["resistance"] = resistance
-        info["time"] = self.simulator.time
-        sea = self.current_sea_state
-        assert sea is not None
-        info["sea_state"] = (sea.Hs, sea.Tp, sea.spectrum)
+        info["time"] = sim.time
+        info["sea_state"] = self.current_sea_state
         if self.render_mode is not None:
-            sim = self.simulator
-            last = sim._last_state[0]
-            eta = float(sim.elevation(sim.time))
+            series = interval.series
             self._frames.append(
-                (sim.time, eta, last[0], last[9], resistance, info["mean_load_power"])
-            )
-        return self._observation(), load_energy * self.reward_scale, False, False, info
+                (sim.time, interval.eta, series[POSITION], series[DC_VOLTAGE], resistance,
+                 info["mean_load_power"])
+            )  # fmt: skip
+        return self._obs.copy(), load_energy * self.reward_scale, False, False, info
 
     def render(self) -> NDArray[np.uint8] | None:
-        """An RGB frame of the last minute: elevation, heave, DC voltage, resistance, power."""
+        """An RGB frame of the last minute: elevation, heave, DC voltage, resistance, power.
+
+        Drawn on its own Agg canvas: the user's matplotlib backend is left alone.
+        """
         if self.render_mode != "rgb_array":
             return None
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
         frames = np.array(self._frames) if self._frames else np.zeros((1, 6))
-        fig, axes = plt.subplots(
-            4, 1, figsize=(6, 6), sharex=True, dpi=80, constrained_layout=True
-        )
+        fig = Figure(figsize=(6, 6), dpi=80, layout="constrained")
+        canvas = FigureCanvasAgg(fig)
+        axes = fig.subplots(4, 1, sharex=True)
         t = frames[:, 0]
         axes[0].plot(t, frames[:, 1], label="η [m]")
         axes[0].plot(t, frames[:, 2], label="z [m]")
@@ -530,7 +381,5 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         axes[3].plot(t, frames[:, 5] / 1e3, color="tab:red")
         axes[3].set_ylabel("P_load [kW]")
         axes[3].set_xlabel("time [s]")
-        fig.canvas.draw()
-        image = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()  # type: ignore[attr-defined]
-        plt.close(fig)
-        return image
+        canvas.draw()
+        return np.asarray(canvas.buffer_rgba())[..., :3].copy()

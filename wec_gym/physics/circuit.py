@@ -39,6 +39,13 @@ import numba as nb
 import numpy as np
 
 from .checks import require_in_range as _require
+from .kernel_interface import (
+    LOAD_AC,
+    LOAD_BATTERY,
+    LOAD_RC,
+    LOAD_RESISTIVE,
+    LoadParameters,
+)
 
 __all__ = [
     "ACResistiveLoad",
@@ -86,6 +93,10 @@ class ResistiveLoad:
     def __post_init__(self) -> None:
         _require("R", self.R, 0.0, 1e6)
 
+    def kernel_parameters(self) -> LoadParameters:
+        """The load as the kernels read it (the resistance is given per step)."""
+        return LoadParameters(LOAD_RESISTIVE, 0.0, 0.0, 0.0)
+
 
 @dataclass(frozen=True)
 class RCLoad:
@@ -105,6 +116,10 @@ class RCLoad:
     def __post_init__(self) -> None:
         _require("R", self.R, 0.0, 1e6)
         _require("C", self.C, 0.0, 100.0)
+
+    def kernel_parameters(self) -> LoadParameters:
+        """The load as the kernels read it (the resistance is given per step)."""
+        return LoadParameters(LOAD_RC, float(self.C), 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -134,6 +149,10 @@ class BatteryLoad:
         _require("C", self.C, 0.0, 100.0)
         _require("E", self.E, 0.0, 1e5, low_open=False)
 
+    def kernel_parameters(self) -> LoadParameters:
+        """The load as the kernels read it (the resistance is given per step)."""
+        return LoadParameters(LOAD_BATTERY, float(self.C), float(self.E), 0.0)
+
 
 @dataclass(frozen=True)
 class ACResistiveLoad:
@@ -162,6 +181,11 @@ class ACResistiveLoad:
     def star_equivalent(self) -> float:
         """Per-phase resistance of the equivalent star [ohm]."""
         return self.R / 3.0 if self.connection == "delta" else self.R
+
+    def kernel_parameters(self) -> LoadParameters:
+        """The load as the kernels read it: the star factor turns the per-step ``R`` into
+        the per-phase star resistance."""
+        return LoadParameters(LOAD_AC, 0.0, 0.0, float(self.star_equivalent / self.R))
 
 
 DCLoad = ResistiveLoad | RCLoad | BatteryLoad

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .checks import require_in_range as _require
+from .kernel_interface import GeneratorParameters
 
 __all__ = ["LinearGenerator", "SeaCable", "flux_linkage", "flux_linkage_gradient"]
 
@@ -100,16 +101,14 @@ class LinearGenerator:
         """Largest ``|z|`` with ``A_act = 1`` [m]."""
         return 0.5 * abs(self.stator_length - self.translator_length)
 
-    def kernel_parameters(self) -> NDArray[np.float64]:
-        """``[N_c psi, 2 pi / lambda_pm, theta_0, L_stator, L_translator]`` for the kernels."""
-        return np.array(
-            [
-                self.flux_linkage_amplitude,
-                2.0 * np.pi / self.magnetic_wavelength,
-                self.initial_phase,
-                self.stator_length,
-                self.translator_length,
-            ]
+    def kernel_parameters(self) -> GeneratorParameters:
+        """The generator as the kernels read it."""
+        return GeneratorParameters(
+            flux_linkage_amplitude=float(self.flux_linkage_amplitude),
+            wavenumber=float(2.0 * np.pi / self.magnetic_wavelength),
+            initial_phase=float(self.initial_phase),
+            stator_length=float(self.stator_length),
+            translator_length=float(self.translator_length),
         )
 
 
@@ -152,8 +151,8 @@ def active_length(z, stator_length, translator_length):  # pragma: no cover - ji
 @nb.njit(cache=True, inline="always")
 def _gradient_from_phase(s0, c0, z, params, out):  # pragma: no cover - jit
     """Phase gradients from ``sin`` and ``cos`` of the electrical angle of phase 0."""
-    amplitude, wavenumber = params[0], params[1]
-    act, act_slope = active_length(z, params[3], params[4])
+    amplitude, wavenumber = params.flux_linkage_amplitude, params.wavenumber
+    act, act_slope = active_length(z, params.stator_length, params.translator_length)
     # phases k = 1, 2 lag by 2 pi / 3 and 4 pi / 3: sin(p - a) = s cos a - c sin a
     half_root3 = 0.8660254037844386
     s1 = -0.5 * s0 - half_root3 * c0
@@ -169,9 +168,9 @@ def _gradient_from_phase(s0, c0, z, params, out):  # pragma: no cover - jit
 def flux_linkage_gradient(z, params, out):  # pragma: no cover - jit
     """``d lambda_k / dz`` [Wb/m] of the three phases into ``out``; returns nothing.
 
-    ``params`` as :meth:`LinearGenerator.kernel_parameters`.
+    ``params``: :class:`~wec_gym.physics.kernel_interface.GeneratorParameters`.
     """
-    phase = params[1] * z + params[2]
+    phase = params.wavenumber * z + params.initial_phase
     _gradient_from_phase(np.sin(phase), np.cos(phase), z, params, out)
 
 
@@ -184,7 +183,7 @@ def flux_linkage_gradient_near(z, z_ref, s_ref, c_ref, params, out):  # pragma: 
     to ``delta^10`` are exact to round-off for ``|delta| <= 0.25`` and cost a fraction of
     a ``sin``/``cos`` call. Larger moves fall back to the direct evaluation.
     """
-    d = params[1] * (z - z_ref)
+    d = params.wavenumber * (z - z_ref)
     if abs(d) > 0.25:
         flux_linkage_gradient(z, params, out)
         return

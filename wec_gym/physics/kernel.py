@@ -10,9 +10,10 @@ Mechanics (Cummins equation, classic RK4):
 with the extra force ``F_x = -k z - b z' - q z'|z'|`` plus end-stop springs. The PTO is
 one of
 
-- ``PTO_DAMPER``: ``F_pto = -c z'``;
-- ``PTO_RECTIFIER``: the generator with sea cable, six-diode bridge and a DC load;
-- ``PTO_AC``: the generator with sea cable on a three-phase resistive load.
+- a linear damper, ``F_pto = -c z'``;
+- the generator with sea cable, six-diode bridge and a DC load (``LOAD_RESISTIVE``,
+  ``LOAD_RC``, ``LOAD_BATTERY``);
+- the generator with sea cable on a three-phase resistive load (``LOAD_AC``).
 
 For the generator, ``F_pto = sum_k lambda_k'(z) i_k``. Each step first advances the
 circuit implicitly (see :mod:`wec_gym.physics.circuit`) with the EMF at the predicted
@@ -23,9 +24,12 @@ state advances, so the energy ledger closes to the scheme's accuracy.
 A prescribed motion (``motion`` arrays of position and velocity on the half-step grid)
 replaces the mechanics, as on a generator test bench.
 
-:func:`wave_to_wire_run` is the compiled kernel and :func:`wave_to_wire_run_reference`
-its plain-Python twin with the same signature (it solves the bridge by generic linear
-algebra instead of the closed form).
+:func:`wave_to_wire_run` is the compiled kernel and
+:func:`~wec_gym.physics.kernel_reference.wave_to_wire_run_reference` its plain-Python twin
+with the same signature (it solves the bridge by generic linear algebra instead of the
+closed form); their arguments are the named tuples of
+:mod:`wec_gym.physics.kernel_interface`. :func:`control_interval` is one control interval
+of the environment in one compiled call.
 """
 
 from __future__ import annotations
@@ -35,113 +39,109 @@ import numpy as np
 
 from .circuit import FASTMATH, PATTERN_SIGN, solve_bridge
 from .generator import flux_linkage_gradient, flux_linkage_gradient_near
+from .kernel_interface import (
+    CABLE_COPPER_LOSS,
+    CAPACITOR_VOLTAGE,
+    CONDUCTION_PATTERN,
+    DC_CURRENT,
+    DC_VOLTAGE,
+    DIODE_LOSS,
+    EMF_WORK,
+    LOAD_AC,
+    LOAD_BATTERY,
+    LOAD_ENERGY,
+    LOAD_POWER,
+    LOAD_RC,
+    LOAD_RESISTANCE,
+    LOAD_RESISTIVE,
+    N_MECHANICAL_WORK,
+    N_SERIES,
+    N_WORK,
+    PHASE_CURRENT,
+    PHASE_EMF,
+    POSITION,
+    PTO_FORCE,
+    PTO_WORK,
+    SERIES,
+    STATOR_COPPER_LOSS,
+    VELOCITY,
+    WORK_TERMS,
+    PrescribedMotionTable,
+    Recording,
+)
 from .signals import hermite_read
 
 __all__ = [
+    "LOAD_AC",
     "LOAD_BATTERY",
     "LOAD_RC",
     "LOAD_RESISTIVE",
-    "PTO_AC",
-    "PTO_DAMPER",
-    "PTO_RECTIFIER",
+    "N_SERIES",
+    "N_WORK",
     "SERIES",
     "WORK_TERMS",
+    "control_interval",
     "heave_run_convolution",
     "wave_to_wire_run",
 ]
 
-PTO_DAMPER, PTO_RECTIFIER, PTO_AC = 0, 1, 2
-LOAD_RESISTIVE, LOAD_RC, LOAD_BATTERY = 0, 1, 2
-
-#: Recorded series, in column order of ``out_state``.
-SERIES = (
-    "position", "velocity", "pto_force", "phase_current_0", "phase_current_1",
-    "phase_current_2", "phase_emf_0", "phase_emf_1", "phase_emf_2", "dc_voltage",
-    "dc_current", "load_resistance", "load_power",
-)  # fmt: skip
-#: Cumulative work integrals [J], in column order of ``out_work``.
-WORK_TERMS = (
-    "excitation_work", "radiated_energy", "pto_work", "extra_work", "emf_work",
-    "stator_copper_loss", "cable_copper_loss", "diode_loss", "load_energy",
-)  # fmt: skip
-N_SERIES = len(SERIES)
-N_WORK = len(WORK_TERMS)
-#: Layout of ``mech``: inertia, K_h, k_x, b_x, q_x, end-stop position, end-stop stiffness, c.
-N_MECH = 8
-#: Layout of ``elec``: i_0, i_1, i_2, capacitor voltage, conduction pattern.
-N_ELEC = 5
-
 
 @nb.njit(cache=True, inline="always")
 def _extra_force(z, v, mech):  # pragma: no cover - jit
-    f = -mech[2] * z - mech[3] * v - mech[4] * v * abs(v)
-    if z > mech[5]:
-        f -= mech[6] * (z - mech[5])
-    elif z < -mech[5]:
-        f -= mech[6] * (z + mech[5])
+    f = -mech.extra_stiffness * z - mech.extra_damping * v - mech.quadratic_drag * v * abs(v)
+    if z > mech.end_stop_position:
+        f -= mech.end_stop_stiffness * (z - mech.end_stop_position)
+    elif z < -mech.end_stop_position:
+        f -= mech.end_stop_stiffness * (z + mech.end_stop_position)
     return f
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)
 def wave_to_wire_run(
-    y, elec, work, step0, dt, n_steps, record_every, record_start,
-    mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,
-    pto_kind, gen, circ, load_kind, load, resistance, out_state, out_work,
-):  # fmt: skip  # pragma: no cover - compiled; the twin below is covered
-    """Advance the state in place by ``n_steps`` steps of ``dt`` from ``step0 * dt``.
+    state, model, excitation, motion, step0, dt, n_steps, resistance, record
+):  # pragma: no cover - compiled; the twin below is covered
+    """Advance ``state`` in place by ``n_steps`` steps of ``dt`` from ``step0 * dt``.
 
     Parameters
     ----------
-    y : ndarray, shape (2 + n,)
-        Mechanical state ``[z, z', x]`` [m, m/s, radiation states].
-    elec : ndarray, shape (5,)
-        ``[i_0, i_1, i_2, V_c, pattern]`` [A, A, A, V, -].
-    work : ndarray, shape (9,)
-        Work integrals of :data:`WORK_TERMS` [J], accumulated.
+    state : PlantState
+        Mechanical and electrical state and the work integrals, advanced in place.
+    model : PlantModel
+        Mechanics, radiation memory and PTO.
+    excitation : SignalTable
+        Excitation force [N].
+    motion : PrescribedMotionTable
+        Prescribed position [m] and velocity [m/s] on the half-step grid, or empty
+        arrays for free mechanics.
     step0 : int
         Index of the current step; the current time is ``step0 * dt`` [s], so that a run
         split into several calls steps through exactly the same times.
     dt : float
         Step [s].
-    n_steps, record_every, record_start : int
-        Steps to take; record after every ``record_every``-th step into row
-        ``record_start + j`` of the outputs.
-    mech : ndarray, shape (8,)
-        ``[M + A_inf, K_h, k, b, q, end-stop position, end-stop stiffness, c]``.
-    ss_a : ndarray, shape (3, n)
-        Bands of the radiation state matrix in real modal form.
-    ss_b, ss_c : ndarray, shape (n,)
-        Radiation input and output vectors.
-    exc_t0, exc_h, exc_value, exc_slope
-        Hermite table of the excitation force [s, s, N, N/s].
-    motion_z, motion_v : ndarray, shape (2 n_steps + 1,) or (0,)
-        Prescribed position [m] and velocity [m/s] at ``(step0 + j / 2) dt``; empty for
-        free mechanics.
-    pto_kind : int
-        ``PTO_DAMPER``, ``PTO_RECTIFIER`` or ``PTO_AC``.
-    gen : ndarray, shape (5,)
-        Generator parameters (:meth:`LinearGenerator.kernel_parameters`).
-    circ : ndarray, shape (5,)
-        ``[L_s + L_c, R_s, R_c, V_f, R_on]`` [H, ohm, ohm, V, ohm].
-    load_kind : int
-        ``LOAD_RESISTIVE``, ``LOAD_RC`` or ``LOAD_BATTERY`` (rectifier only).
-    load : ndarray, shape (3,)
-        ``[C, E, f]``: capacitance [F], source voltage [V], and the factor from the
-        resistance to the per-phase star resistance of an AC load [-].
+    n_steps : int
+        Steps to take.
     resistance : ndarray, shape (n_steps,) or (1,)
         Load resistance for each step, or one value for all [ohm].
-    out_state : ndarray, shape (n_rec, 13)
-        Recorded :data:`SERIES`.
-    out_work : ndarray, shape (n_rec, 9)
-        Recorded work integrals.
+    record : Recording
+        Where to record :data:`SERIES` and :data:`WORK_TERMS`.
     """
+    y, elec, work = state.mechanical, state.electrical, state.work
+    mech, pto = model.mechanics, model.pto
+    ss_a, ss_b, ss_c = model.radiation.bands, model.radiation.input, model.radiation.output
+    gen, circ, load = pto.generator, pto.circuit, pto.load
+    exc_t0, exc_h, exc_value, exc_slope = excitation.t0, excitation.h, excitation.value, excitation.slope
+    motion_z, motion_v = motion.position, motion.velocity
+    out_state, out_work = record.series, record.work
+    record_every = record.every
     n = ss_b.shape[0]
     prescribed = motion_z.shape[0] > 0
-    inertia, stiffness, damping = mech[0], mech[1], mech[7]
-    inductance, r_stator, r_cable, v_f, r_on = circ[0], circ[1], circ[2], circ[3], circ[4]
+    inertia, stiffness, damping = mech.inertia, mech.hydrostatic_stiffness, pto.damping
+    inductance, r_stator, r_cable = circ.phase_inductance, circ.stator_resistance, circ.cable_resistance
+    v_f, r_on = circ.forward_voltage, circ.on_resistance
     r_phase = r_stator + r_cable
-    cap, source = load[0], load[1]
-    generator = pto_kind != PTO_DAMPER
+    cap, source = load.capacitance, load.source_voltage
+    load_kind = load.kind
+    generator = pto.has_generator
     x = y[2:].copy()
     xs = np.zeros(n + 2)  # stage radiation state, padded with a zero at each end
     dx = np.empty((4, n))
@@ -154,15 +154,15 @@ def wave_to_wire_run(
     emf = np.zeros(3)
     b = np.empty(3)
     sol = np.empty(5)
-    v_cap = elec[3]
-    pattern = int(elec[4])
+    v_cap = elec[CAPACITOR_VOLTAGE]
+    pattern = int(elec[CONDUCTION_PATTERN])
     z = y[0]
     v = y[1]
     f_next = hermite_read(exc_t0, exc_h, exc_value, exc_slope, step0 * dt)
-    row = record_start
+    row = record.start
     w6 = dt / 6.0
     r_load = resistance[0]
-    phase0 = gen[1] * z + gen[2]
+    phase0 = gen.wavenumber * z + gen.initial_phase
     s_ref, c_ref = np.sin(phase0), np.cos(phase0)  # electrical angle at the step start
     if generator:
         flux_linkage_gradient(z, gen, grad0)
@@ -198,8 +198,8 @@ def wave_to_wire_run(
             for k in range(3):
                 emf[k] = -grad[k] * v_mid
             l_eff = 2.0 * inductance / dt
-            if pto_kind == PTO_AC:
-                r_star = r_load * load[2]
+            if load_kind == LOAD_AC:
+                r_star = r_load * load.star_factor
                 g = 1.0 / (l_eff + r_phase + r_star)
                 mean_b = 0.0
                 for k in range(3):
@@ -265,12 +265,12 @@ def wave_to_wire_run(
                     sgn = PATTERN_SIGN[pattern, k]
                     if sgn != 0:
                         p_diode += v_f * sgn * i_use[k] + r_on * i_use[k] * i_use[k]
-                work[7] += dt * p_diode
+                work[DIODE_LOSS] += dt * p_diode
             sq = i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2
-            work[4] += dt * (emf[0] * i_use[0] + emf[1] * i_use[1] + emf[2] * i_use[2])
-            work[5] += dt * r_stator * sq
-            work[6] += dt * r_cable * sq
-            work[8] += dt * p_load
+            work[EMF_WORK] += dt * (emf[0] * i_use[0] + emf[1] * i_use[1] + emf[2] * i_use[2])
+            work[STATOR_COPPER_LOSS] += dt * r_stator * sq
+            work[CABLE_COPPER_LOSS] += dt * r_cable * sq
+            work[LOAD_ENERGY] += dt * p_load
         # -- mechanics: RK4 with the currents linear over the step
         if prescribed:
             # Simpson's rule on the prescribed motion: the same weights as RK4
@@ -283,7 +283,7 @@ def wave_to_wire_run(
                 for k in range(3):
                     f_pto += grad[k] * (i_old[k] + theta * (i_new[k] - i_old[k]))
                 p_pto += (1.0 if s != 1 else 4.0) * (-f_pto * vs)
-            work[2] += w6 * p_pto
+            work[PTO_WORK] += w6 * p_pto
             z, v = motion_z[2 * step + 2], motion_v[2 * step + 2]
         else:
             for s in range(4):
@@ -328,13 +328,13 @@ def wave_to_wire_run(
             v += w6 * (rate[0, 1] + 2.0 * rate[1, 1] + 2.0 * rate[2, 1] + rate[3, 1])
             for i in range(n):
                 x[i] += w6 * (dx[0, i] + 2.0 * dx[1, i] + 2.0 * dx[2, i] + dx[3, i])
-            for k in range(4):
+            for k in range(N_MECHANICAL_WORK):
                 work[k] += w6 * (
                     rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k]
                 )
         if generator:
             # the new step's reference angle: exact, so that round-off cannot accumulate
-            phase0 = gen[1] * z + gen[2]
+            phase0 = gen.wavenumber * z + gen.initial_phase
             s_ref, c_ref = np.sin(phase0), np.cos(phase0)
             flux_linkage_gradient_near(z, z, s_ref, c_ref, gen, grad0)
         if (step + 1) % record_every == 0:
@@ -342,7 +342,7 @@ def wave_to_wire_run(
             if generator:
                 for k in range(3):
                     f_pto += grad0[k] * i_new[k]
-                if pto_kind == PTO_RECTIFIER:
+                if load_kind != LOAD_AC:
                     i_dc = 0.0
                     for k in range(3):
                         if PATTERN_SIGN[pattern, k] == 1:
@@ -356,17 +356,17 @@ def wave_to_wire_run(
                         if load_kind == LOAD_BATTERY:
                             p_load = v_cap * (v_cap - source) / r_load
                 else:
-                    p_load = load[2] * r_load * (i_new[0] ** 2 + i_new[1] ** 2 + i_new[2] ** 2)
-            out_state[row, 0] = z
-            out_state[row, 1] = v
-            out_state[row, 2] = f_pto
+                    p_load = load.star_factor * r_load * (i_new[0] ** 2 + i_new[1] ** 2 + i_new[2] ** 2)
+            out_state[row, POSITION] = z
+            out_state[row, VELOCITY] = v
+            out_state[row, PTO_FORCE] = f_pto
             for k in range(3):
-                out_state[row, 3 + k] = i_new[k]
-                out_state[row, 6 + k] = -grad0[k] * v
-            out_state[row, 9] = v_dc
-            out_state[row, 10] = i_dc
-            out_state[row, 11] = r_load
-            out_state[row, 12] = p_load
+                out_state[row, PHASE_CURRENT + k] = i_new[k]
+                out_state[row, PHASE_EMF + k] = -grad0[k] * v
+            out_state[row, DC_VOLTAGE] = v_dc
+            out_state[row, DC_CURRENT] = i_dc
+            out_state[row, LOAD_RESISTANCE] = r_load
+            out_state[row, LOAD_POWER] = p_load
             for k in range(N_WORK):
                 out_work[row, k] = work[k]
             row += 1
@@ -376,52 +376,38 @@ def wave_to_wire_run(
         y[2 + i] = x[i]
     for k in range(3):
         elec[k] = i_new[k]
-    elec[3] = v_cap
-    elec[4] = pattern
-
-
-#: Work integrals of the mechanics alone (the first four of WORK_TERMS).
-N_MECH_WORK = 4
+    elec[CAPACITOR_VOLTAGE] = v_cap
+    elec[CONDUCTION_PATTERN] = pattern
 
 
 @nb.njit(cache=True)
 def heave_run_convolution(
-    z0,
-    v0,
-    dt,
-    n_steps,
-    inertia,
-    stiffness,
-    irf,
-    pto_damping,
-    extra,
-    exc_t0,
-    exc_h,
-    exc_value,
-    exc_slope,
-    out_state,
-    out_work,
+    z0, v0, dt, n_steps, mech, pto_damping, irf, excitation, out_state, out_work
 ):  # pragma: no cover - compiled; validated against the state-space path
     """Cummins equation with the memory force as a direct convolution (validation path).
 
     ``F_mem(t_n) = dt sum_j w_j K(t_n - t_j) v_j`` (trapezoidal weights) over the stored
     velocity history, with ``irf[m] = K(m dt)`` truncated at its length. Inside a step the
     memory force is extrapolated linearly from the last two steps (second order in
-    ``dt``). Starts from rest history at ``t = 0``; records every step into
-    ``out_state[n] = z, v, F_pto`` and ``out_work[n]`` (as :func:`heave_run`).
+    ``dt``). Starts from rest history at ``t = 0`` with a linear damper PTO
+    (``pto_damping`` [N s/m]) and the extra force of ``mech`` (no end stops); records
+    every step into ``out_state[n]`` (``POSITION``, ``VELOCITY``, ``PTO_FORCE``) and the
+    first ``N_MECHANICAL_WORK`` columns of ``out_work[n]``.
     """
+    inertia, stiffness = mech.inertia, mech.hydrostatic_stiffness
+    exc_t0, exc_h, exc_value, exc_slope = excitation.t0, excitation.h, excitation.value, excitation.slope
     m_irf = irf.shape[0]
     vel = np.zeros(n_steps + 1)
     z, v = z0, v0
     vel[0] = v
-    kx, bx, qx = extra[0], extra[1], extra[2]
-    work = np.zeros(N_MECH_WORK)
+    kx, bx, qx = mech.extra_stiffness, mech.extra_damping, mech.quadratic_drag
+    work = np.zeros(N_MECHANICAL_WORK)
     f_mem = 0.5 * dt * irf[0] * v
     f_mem_prev = f_mem
-    out_state[0, 0] = z
-    out_state[0, 1] = v
-    out_state[0, 2] = -pto_damping * v
-    rate = np.empty((4, 2 + N_MECH_WORK))
+    out_state[0, POSITION] = z
+    out_state[0, VELOCITY] = v
+    out_state[0, PTO_FORCE] = -pto_damping * v
+    rate = np.empty((4, 2 + N_MECHANICAL_WORK))
     f_next = hermite_read(exc_t0, exc_h, exc_value, exc_slope, 0.0)
     for step in range(n_steps):
         t = step * dt
@@ -445,7 +431,7 @@ def heave_run_convolution(
         w6 = dt / 6.0
         z += w6 * (rate[0, 0] + 2.0 * rate[1, 0] + 2.0 * rate[2, 0] + rate[3, 0])
         v += w6 * (rate[0, 1] + 2.0 * rate[1, 1] + 2.0 * rate[2, 1] + rate[3, 1])
-        for k in range(N_MECH_WORK):
+        for k in range(N_MECHANICAL_WORK):
             work[k] += w6 * (
                 rate[0, 2 + k] + 2.0 * rate[1, 2 + k] + 2.0 * rate[2, 2 + k] + rate[3, 2 + k]
             )
@@ -459,8 +445,34 @@ def heave_run_convolution(
             acc -= 0.5 * irf[n] * vel[0]
         f_mem_prev = f_mem
         f_mem = dt * acc
-        out_state[n, 0] = z
-        out_state[n, 1] = v
-        out_state[n, 2] = -pto_damping * v
-        for k in range(N_MECH_WORK):
+        out_state[n, POSITION] = z
+        out_state[n, VELOCITY] = v
+        out_state[n, PTO_FORCE] = -pto_damping * v
+        for k in range(N_MECHANICAL_WORK):
             out_work[n, k] = work[k]
+
+
+@nb.njit(cache=True)
+def control_interval(
+    state, model, excitation, elevation, step0, dt, n_steps, resistance, last, work_delta
+):  # pragma: no cover - compiled; the twin is in kernel_reference
+    """One control interval in one compiled call.
+
+    Runs :func:`wave_to_wire_run` for ``n_steps`` on free mechanics, recording the last
+    step into row 0 of ``last`` (a :class:`Recording`; its ``every`` and ``start`` are
+    ignored), writes
+    the interval's work integrals into ``work_delta`` [J] and returns the wave elevation
+    at the interval's end [m] (read from the ``elevation`` table).
+    """
+    work = state.work
+    for k in range(work.shape[0]):
+        work_delta[k] = work[k]
+    no_motion = np.zeros(0)
+    wave_to_wire_run(
+        state, model, excitation, PrescribedMotionTable(no_motion, no_motion), step0, dt,
+        n_steps, resistance, Recording(n_steps, 0, last.series, last.work),
+    )  # fmt: skip
+    for k in range(work.shape[0]):
+        work_delta[k] = work[k] - work_delta[k]
+    t = (step0 + n_steps) * dt
+    return hermite_read(elevation.t0, elevation.h, elevation.value, elevation.slope, t)

@@ -12,15 +12,35 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .circuit import PATTERN_SIGN
-from .kernel import LOAD_BATTERY, LOAD_RESISTIVE, PTO_AC, PTO_DAMPER, PTO_RECTIFIER
+from .kernel_interface import (
+    CABLE_COPPER_LOSS,
+    CAPACITOR_VOLTAGE,
+    CONDUCTION_PATTERN,
+    DIODE_LOSS,
+    EMF_WORK,
+    LOAD_AC,
+    LOAD_BATTERY,
+    LOAD_ENERGY,
+    LOAD_RESISTIVE,
+    N_MECHANICAL_WORK,
+    PTO_WORK,
+    SERIES,
+    STATOR_COPPER_LOSS,
+    GeneratorParameters,
+    PlantModel,
+    PlantState,
+    PrescribedMotionTable,
+    Recording,
+    SignalTable,
+)
 from .signals import HermiteTable
 
-__all__ = ["wave_to_wire_run_reference"]
+__all__ = ["control_interval_reference", "wave_to_wire_run_reference"]
 
 FloatArray = NDArray[np.float64]
 
 
-def flux_gradient(z: float, gen: FloatArray) -> FloatArray:
+def flux_gradient(z: float, gen: GeneratorParameters) -> FloatArray:
     """``d lambda_k / dz`` of the three phases [Wb/m], straight from the model."""
     amplitude, wavenumber, theta0, l_stator, l_translator = gen
     upper, lower = z + l_translator / 2, z - l_translator / 2
@@ -79,18 +99,32 @@ def bridge_step(b, g, v_f, y_dc, j_dc, start):
 
 
 def wave_to_wire_run_reference(
-    y, elec, work, step0, dt, n_steps, record_every, record_start,
-    mech, ss_a, ss_b, ss_c, exc_t0, exc_h, exc_value, exc_slope, motion_z, motion_v,
-    pto_kind, gen, circ, load_kind, load, resistance, out_state, out_work,
-):  # fmt: skip
+    state: PlantState,
+    model: PlantModel,
+    excitation: SignalTable,
+    motion: PrescribedMotionTable,
+    step0: int,
+    dt: float,
+    n_steps: int,
+    resistance: FloatArray,
+    record: Recording,
+) -> None:
     """Same arguments and effect as :func:`wec_gym.physics.kernel.wave_to_wire_run`."""
-    excitation = HermiteTable(exc_t0, exc_h, exc_value, exc_slope)
-    inertia, stiffness, k_x, b_x, q_x, stop, k_stop, damping = mech
-    inductance, r_stator, r_cable, v_f, r_on = circ
-    cap, source, ac_factor = load
+    y, elec, work = state
+    mech, radiation, pto = model
+    forcing = HermiteTable(*excitation)
+    inertia, stiffness = mech.inertia, mech.hydrostatic_stiffness
+    k_x, b_x, q_x = mech.extra_stiffness, mech.extra_damping, mech.quadratic_drag
+    stop, k_stop = mech.end_stop_position, mech.end_stop_stiffness
+    damping, gen, circuit, load = pto.damping, pto.generator, pto.circuit, pto.load
+    inductance, r_stator, r_cable, v_f, r_on = circuit
+    load_kind, cap, source, ac_factor = load
+    ss_a, ss_b, ss_c = radiation
+    motion_z, motion_v = motion
+    record_every, row, out_state, out_work = record
     a_matrix = np.diag(ss_a[1]) + np.diag(ss_a[0, 1:], -1) + np.diag(ss_a[2, :-1], 1)
     prescribed = motion_z.size > 0
-    generator = pto_kind != PTO_DAMPER
+    generator = pto.has_generator
     grad = flux_gradient if generator else (lambda z, gen: np.zeros(3))
 
     def extra_force(z, v):
@@ -110,8 +144,7 @@ def wave_to_wire_run_reference(
     z, v = y[0], y[1]
     x = y[2:].copy()
     i_now = elec[:3].copy()
-    v_cap, pattern = elec[3], int(elec[4])
-    row = record_start
+    v_cap, pattern = elec[CAPACITOR_VOLTAGE], int(elec[CONDUCTION_PATTERN])
     for step in range(n_steps):
         t = (step0 + step) * dt
         r = resistance[step] if resistance.size > 1 else resistance[0]
@@ -121,7 +154,7 @@ def wave_to_wire_run_reference(
             z_end, v_end = motion_z[2 * step + 2], motion_v[2 * step + 2]
         else:
             f_pto = -damping * v + grad(z, gen) @ i_old
-            a0 = (excitation(t) - stiffness * z - ss_c @ x + f_pto + extra_force(z, v)) / inertia
+            a0 = (forcing(t) - stiffness * z - ss_c @ x + f_pto + extra_force(z, v)) / inertia
             z_mid, v_mid = z + dt / 2 * v + dt**2 / 8 * a0, v + dt / 2 * a0
             z_end, v_end = z + dt * v + dt**2 / 2 * a0, v + dt * a0
         p_load = 0.0
@@ -129,7 +162,7 @@ def wave_to_wire_run_reference(
             emf = -grad(z_mid, gen) * v_mid
             l_eff = 2 * inductance / dt
             b = emf + l_eff * i_old
-            if pto_kind == PTO_AC:
+            if load_kind == LOAD_AC:
                 i_use = (b - b.mean()) / (l_eff + r_stator + r_cable + ac_factor * r)
                 i_now = 2 * i_use - i_old
                 p_load = ac_factor * r * np.sum(i_use**2)
@@ -160,11 +193,11 @@ def wave_to_wire_run_reference(
                 i_use, v_step = sol[:3], sol[3]
                 p_load = v_step * (v_step - (source if load_kind == LOAD_BATTERY else 0.0)) / r
                 sign = PATTERN_SIGN[pattern]
-                work[7] += dt * np.sum(np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2))
-            work[4] += dt * emf @ i_use
-            work[5] += dt * r_stator * np.sum(i_use**2)
-            work[6] += dt * r_cable * np.sum(i_use**2)
-            work[8] += dt * p_load
+                work[DIODE_LOSS] += dt * np.sum(np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2))
+            work[EMF_WORK] += dt * emf @ i_use
+            work[STATOR_COPPER_LOSS] += dt * r_stator * np.sum(i_use**2)
+            work[CABLE_COPPER_LOSS] += dt * r_cable * np.sum(i_use**2)
+            work[LOAD_ENERGY] += dt * p_load
 
         def current(theta, i_old=i_old, i_now=i_now):
             return i_old + theta * (i_now - i_old)
@@ -174,13 +207,13 @@ def wave_to_wire_run_reference(
             powers = [
                 -(-damping * vs[s] + grad(zs[s], gen) @ current(s / 2)) * vs[s] for s in range(3)
             ]
-            work[2] += dt / 6 * (powers[0] + 4 * powers[1] + powers[2])
+            work[PTO_WORK] += dt / 6 * (powers[0] + 4 * powers[1] + powers[2])
             z, v = zs[2], vs[2]
         else:
 
             def rates(tau, theta, state, t=t):
                 zs, vs, xs = state[0], state[1], state[2:]
-                f_e = excitation(t + tau)
+                f_e = forcing(t + tau)
                 f_rad = ss_c @ xs
                 f_pto = -damping * vs + grad(zs, gen) @ current(theta)
                 f_x = extra_force(zs, vs)
@@ -194,12 +227,12 @@ def wave_to_wire_run_reference(
             k3, p3 = rates(dt / 2, 0.5, state + dt / 2 * k2)
             k4, p4 = rates(dt, 1.0, state + dt * k3)
             state = state + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            work[:4] += dt / 6 * (p1 + 2 * p2 + 2 * p3 + p4)
+            work[:N_MECHANICAL_WORK] += dt / 6 * (p1 + 2 * p2 + 2 * p3 + p4)
             z, v, x = state[0], state[1], state[2:]
         if (step + 1) % record_every == 0:
             g_end = grad(z, gen)
             v_dc = i_dc = 0.0
-            if pto_kind == PTO_RECTIFIER:
+            if generator and load_kind != LOAD_AC:
                 i_dc = float(np.sum(i_now[PATTERN_SIGN[pattern] == 1]))
                 if load_kind == LOAD_RESISTIVE:
                     v_dc = r * i_dc
@@ -207,12 +240,39 @@ def wave_to_wire_run_reference(
                 else:
                     v_dc = v_cap
                     p_load = v_cap * (v_cap - (source if load_kind == LOAD_BATTERY else 0.0)) / r
-            elif pto_kind == PTO_AC:
+            elif generator:
                 p_load = ac_factor * r * np.sum(i_now**2)
-            out_state[row] = [
-                z, v, -damping * v + g_end @ i_now, *i_now, *(-g_end * v), v_dc, i_dc, r, p_load,
-            ]  # fmt: skip
+            values = {
+                "position": z, "velocity": v, "pto_force": -damping * v + g_end @ i_now,
+                "dc_voltage": v_dc, "dc_current": i_dc, "load_resistance": r, "load_power": p_load,
+            }  # fmt: skip
+            for k in range(3):
+                values[f"phase_current_{k}"] = i_now[k]
+                values[f"phase_emf_{k}"] = -g_end[k] * v
+            out_state[row] = [values[name] for name in SERIES]
             out_work[row] = work
             row += 1
     y[0], y[1], y[2:] = z, v, x
-    elec[:3], elec[3], elec[4] = i_now, v_cap, pattern
+    elec[:3], elec[CAPACITOR_VOLTAGE], elec[CONDUCTION_PATTERN] = i_now, v_cap, pattern
+
+
+def control_interval_reference(
+    state: PlantState,
+    model: PlantModel,
+    excitation: SignalTable,
+    elevation: SignalTable,
+    step0: int,
+    dt: float,
+    n_steps: int,
+    resistance: FloatArray,
+    last: Recording,
+    work_delta: FloatArray,
+) -> float:
+    """Same arguments, effect and result as :func:`wec_gym.physics.kernel.control_interval`."""
+    before = state.work.copy()
+    wave_to_wire_run_reference(
+        state, model, excitation, PrescribedMotionTable.none(), step0, dt, n_steps, resistance,
+        Recording(n_steps, 0, last.series, last.work),
+    )  # fmt: skip
+    work_delta[:] = state.work - before
+    return float(HermiteTable(*elevation)((step0 + n_steps) * dt))

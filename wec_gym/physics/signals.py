@@ -21,6 +21,8 @@ import numba as nb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .kernel_interface import SignalTable
+
 __all__ = [
     "HermiteTable",
     "cosine_ramp",
@@ -238,6 +240,10 @@ class HermiteTable:
     def t_end(self) -> float:
         """Last node [s]."""
         return self.t0 + self.h * (self.value.shape[0] - 1)
+
+    def kernel_table(self) -> SignalTable:
+        """The table as the compiled kernels read it."""
+        return SignalTable(float(self.t0), float(self.h), self.value, self.slope)
 
     def __call__(self, t: ArrayLike) -> FloatArray:
         """Interpolated signal at times ``t`` [s] (vectorised twin of the kernel's reader)."""

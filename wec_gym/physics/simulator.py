@@ -1,78 +1,64 @@
-"""``simulate()``: run the wave-to-wire model and return its time series and energy ledger."""
+"""The wave-to-wire model in time: :class:`Simulator` (stepping, snapshots) and ``simulate()``.
+
+A :class:`Simulator` holds the plant at one instant: the kernel's
+:class:`~wec_gym.physics.kernel_interface.PlantState`, the wave tables and the last
+recorded sample. It advances by :meth:`Simulator.advance` (any number of steps, with a
+resistance schedule and optional records) or :meth:`Simulator.run_interval` (one
+control interval at one resistance, the environment's step), and can be snapshotted and
+restored exactly, so that a controller may look ahead and come back.
+"""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Literal
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
 
 import numpy as np
-import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from tqdm.auto import tqdm
 
+from .assembly import plant_model, radiation_model
 from .checks import require_time_step, steps_per_interval
-from .circuit import ACResistiveLoad, BatteryLoad, RCLoad, ResistiveLoad
+from .circuit import ACResistiveLoad
 from .config import GeneratorPTO, WECConfig
-from .kernel import (
-    LOAD_BATTERY,
-    LOAD_RC,
-    LOAD_RESISTIVE,
-    N_ELEC,
-    N_MECH,
+from .kernel import control_interval, heave_run_convolution, wave_to_wire_run
+from .kernel_interface import (
+    DC_VOLTAGE,
+    LOAD_RESISTANCE,
     N_SERIES,
     N_WORK,
-    PTO_AC,
-    PTO_DAMPER,
-    PTO_RECTIFIER,
+    POSITION,
+    PTO_FORCE,
+    PTO_WORK,
     SERIES,
+    VELOCITY,
     WORK_TERMS,
-    heave_run_convolution,
-    wave_to_wire_run,
+    PlantState,
+    PrescribedMotionTable,
+    Recording,
+    compiled_entry,
 )
-from .kernel_reference import wave_to_wire_run_reference
-from .radiation import RadiationStateSpace, fit_radiation_state_space, impulse_response
+from .kernel_reference import control_interval_reference, wave_to_wire_run_reference
+from .radiation import impulse_response
+from .results import Drive, PTOKind, SimulationResult
 from .signals import HermiteTable, cosine_ramp
 from .waves import Wave, WaveComponents
 
-__all__ = ["PrescribedMotion", "SimulationResult", "Simulator", "simulate"]
+__all__ = [
+    "Interval",
+    "PrescribedMotion",
+    "SimulationResult",
+    "Simulator",
+    "SimulatorSnapshot",
+    "simulate",
+]
 
 FloatArray = NDArray[np.float64]
 Schedule = float | ArrayLike | Callable[[FloatArray], ArrayLike]
-
-_UNITS = {
-    "eta": ("m", "wave elevation at the buoy axis"),
-    "excitation_force": ("N", "wave excitation force"),
-    "position": ("m", "heave position"),
-    "velocity": ("m/s", "heave velocity"),
-    "pto_force": ("N", "PTO force on the buoy"),
-    "phase_current_0": ("A", "current of phase a"),
-    "phase_current_1": ("A", "current of phase b"),
-    "phase_current_2": ("A", "current of phase c"),
-    "phase_emf_0": ("V", "no-load voltage (EMF) of phase a"),
-    "phase_emf_1": ("V", "no-load voltage (EMF) of phase b"),
-    "phase_emf_2": ("V", "no-load voltage (EMF) of phase c"),
-    "dc_voltage": ("V", "DC-side voltage"),
-    "dc_current": ("A", "rectifier DC output current"),
-    "load_resistance": ("ohm", "load resistance"),
-    "load_power": ("W", "power delivered to the load"),
-    "pto_power": ("W", "mechanical power into the PTO"),
-}
-#: ``mean_power`` kinds and the work integral each reads.
-POWER_KINDS = {
-    "mechanical": "pto_work",
-    "pto": "pto_work",
-    "excitation": "excitation_work",
-    "radiated": "radiated_energy",
-    "extra": "extra_work",
-    "emf": "emf_work",
-    "stator_copper_loss": "stator_copper_loss",
-    "cable_copper_loss": "cable_copper_loss",
-    "diode_loss": "diode_loss",
-    "load": "load_energy",
-}
+#: Largest load resistance a schedule may hold [ohm].
+MAX_RESISTANCE = 1e6
 
 
 @dataclass(frozen=True)
@@ -140,217 +126,42 @@ class PrescribedMotion:
         )
 
 
-@dataclass(frozen=True, eq=False)
-class SimulationResult:
-    """Recorded time series of one simulation, with cumulative work integrals.
-
-    Attributes
-    ----------
-    time : ndarray
-        Record times [s].
-    series : dict of ndarray
-        ``eta`` [m], ``excitation_force`` [N], ``position`` [m], ``velocity`` [m/s],
-        ``pto_force`` [N], ``phase_current_k`` [A], ``phase_emf_k`` [V], ``dc_voltage``
-        [V], ``dc_current`` [A], ``load_resistance`` [ohm], ``load_power`` [W]; also
-        readable as attributes (``result.velocity``).
-    work : dict of ndarray
-        Cumulative work integrals since ``t = 0`` [J] (see ``WORK_TERMS``).
-    inertia, stiffness : float
-        ``M + A_inf`` [kg] and ``K_h`` [N/m], for the mechanical energy.
-    phase_inductance, capacitance : float
-        ``L_s + L_c`` [H] and DC capacitance [F], for the stored electrical energy.
-    attrs : dict
-        Run settings (dt [s], PTO, radiation model and its fit error, wave).
-    """
-
-    time: FloatArray
-    series: dict[str, FloatArray]
-    work: dict[str, FloatArray]
-    inertia: float
-    stiffness: float
-    phase_inductance: float = 0.0
-    capacitance: float = 0.0
-    attrs: dict[str, object] = field(default_factory=dict)
-
-    def __getattr__(self, name: str) -> FloatArray:
-        series = self.__dict__.get("series", {})
-        if name in series:
-            return series[name]
-        raise AttributeError(name)
-
-    @property
-    def eta(self) -> FloatArray:
-        """Wave elevation at the buoy axis [m]."""
-        return self.series["eta"]
-
-    @property
-    def position(self) -> FloatArray:
-        """Heave position [m]."""
-        return self.series["position"]
-
-    @property
-    def velocity(self) -> FloatArray:
-        """Heave velocity [m/s]."""
-        return self.series["velocity"]
-
-    @property
-    def dc_voltage(self) -> FloatArray:
-        """DC-side voltage [V] (0 without rectifier)."""
-        return self.series["dc_voltage"]
-
-    @property
-    def phase_current(self) -> FloatArray:
-        """Phase currents, shape (n, 3) [A]."""
-        return np.column_stack([self.series[f"phase_current_{k}"] for k in range(3)])
-
-    @property
-    def phase_emf(self) -> FloatArray:
-        """Phase EMFs (no-load voltages), shape (n, 3) [V]."""
-        return np.column_stack([self.series[f"phase_emf_{k}"] for k in range(3)])
-
-    @property
-    def pto_power(self) -> FloatArray:
-        """Instantaneous mechanical power into the PTO ``-F_pto z'`` [W]."""
-        return -self.series["pto_force"] * self.series["velocity"]
-
-    @property
-    def load_power(self) -> FloatArray:
-        """Instantaneous power into the load [W]."""
-        return self.series["load_power"]
-
-    @property
-    def mechanical_energy(self) -> FloatArray:
-        """``(M + A_inf) z'^2 / 2 + K_h z^2 / 2`` [J]."""
-        return 0.5 * self.inertia * self.velocity**2 + 0.5 * self.stiffness * self.position**2
-
-    @property
-    def electrical_energy(self) -> FloatArray:
-        """Energy in the phase inductors and the DC capacitor [J]."""
-        return 0.5 * self.phase_inductance * np.sum(self.phase_current**2, axis=1) + (
-            0.5 * self.capacitance * self.dc_voltage**2
-        )
-
-    def _window(self, t_start: float, t_end: float | None) -> tuple[int, int]:
-        t_last = float(self.time[-1])
-        t_end = t_last if t_end is None else t_end
-        if not (self.time[0] <= t_start < t_end <= t_last + 1e-12):
-            raise ValueError(
-                f"window must satisfy {self.time[0]:g} <= t_start < t_end <= {t_last:g} s; "
-                f"got t_start={t_start!r}, t_end={t_end!r}"
-            )
-        i0 = int(np.searchsorted(self.time, t_start - 1e-9))
-        i1 = min(int(np.searchsorted(self.time, t_end - 1e-9)), self.time.size - 1)
-        if i1 <= i0:
-            raise ValueError(
-                f"window [{t_start:g}, {t_end:g}] s holds no full record interval "
-                f"(records every {self.time[1] - self.time[0]:g} s)"
-            )
-        return i0, i1
-
-    def mean_power(
-        self, kind: str = "mechanical", t_start: float = 0.0, t_end: float | None = None
-    ) -> float:
-        """Time-averaged power over ``[t_start, t_end]`` from the work integrals [W].
-
-        Parameters
-        ----------
-        kind : str
-            One of ``POWER_KINDS``: ``"load"`` (into the load), ``"mechanical"`` (= ``"pto"``,
-            absorbed by the PTO), ``"excitation"``, ``"radiated"``, ``"extra"``, ``"emf"``
-            (electrical at the generator EMF), ``"stator_copper_loss"``,
-            ``"cable_copper_loss"``, ``"diode_loss"``.
-        t_start, t_end : float
-            Averaging window [s]; snapped to the record times.
-        """
-        if kind not in POWER_KINDS:
-            raise ValueError(f"kind must be one of {sorted(POWER_KINDS)}; got {kind!r}")
-        i0, i1 = self._window(t_start, t_end)
-        w = self.work[POWER_KINDS[kind]]
-        return float((w[i1] - w[i0]) / (self.time[i1] - self.time[i0]))
-
-    def energy_ledger(self, t_start: float = 0.0, t_end: float | None = None) -> dict[str, float]:
-        """Energy balance over ``[t_start, t_end]`` [J].
-
-        Input: ``excitation_work + extra_work``. Sinks: ``radiated_energy``,
-        ``mechanical_energy_change`` and, for the generator, ``stator_copper_loss``,
-        ``cable_copper_loss``, ``diode_loss``, ``load_energy`` and
-        ``electrical_energy_change``; for a damper, ``pto_work``. ``residual`` is input
-        minus sinks, zero up to the scheme's error. ``pto_work`` (mechanical) and
-        ``emf_work`` (electrical at the EMF) are reported for the generator too. Under a
-        :class:`PrescribedMotion` the input is ``pto_work`` (the bench drive) and the
-        buoy's mechanical energy does not enter.
-        """
-        i0, i1 = self._window(t_start, t_end)
-        ledger = {name: float(w[i1] - w[i0]) for name, w in self.work.items()}
-        e_mech = self.mechanical_energy
-        e_elec = self.electrical_energy
-        ledger["mechanical_energy_change"] = float(e_mech[i1] - e_mech[i0])
-        ledger["electrical_energy_change"] = float(e_elec[i1] - e_elec[i0])
-        if self.attrs.get("pto") == "damper":
-            sinks = ledger["pto_work"]
-        else:
-            sinks = sum(
-                ledger[name]
-                for name in (
-                    "stator_copper_loss",
-                    "cable_copper_loss",
-                    "diode_loss",
-                    "load_energy",
-                    "electrical_energy_change",
-                )
-            )
-        if self.attrs.get("prescribed_motion"):
-            # a test bench: the drive's work on the translator is the input
-            ledger["mechanical_energy_change"] = 0.0
-            ledger["residual"] = ledger["pto_work"] - sinks
-            return ledger
-        ledger["residual"] = (
-            ledger["excitation_work"]
-            + ledger["extra_work"]
-            - ledger["radiated_energy"]
-            - ledger["mechanical_energy_change"]
-            - sinks
-        )
-        return ledger
-
-    def to_xarray(self) -> xr.Dataset:
-        """The time series as a dataset with ``units`` and ``long_name`` attributes."""
-        data = {name: ("time", values) for name, values in self.series.items()}
-        data["pto_power"] = ("time", self.pto_power)
-        data.update({name: ("time", w) for name, w in self.work.items()})
-        ds = xr.Dataset(data, coords={"time": ("time", self.time)})
-        ds["time"].attrs.update(units="s", long_name="time")
-        for name in [*self.series, "pto_power"]:
-            units, long_name = _UNITS[name]
-            ds[name].attrs.update(units=units, long_name=long_name)
-        for name in self.work:
-            ds[name].attrs.update(units="J", long_name=f"cumulative {name.replace('_', ' ')}")
-        ds.attrs.update(
-            {k: v if isinstance(v, (int, float, str)) else str(v) for k, v in self.attrs.items()}
-        )
-        return ds
-
-    def save(self, path: str | Path) -> Path:
-        """Write to netCDF (``.nc``) or CSV (``.csv``, units in the header)."""
-        path = Path(path)
-        ds = self.to_xarray()
-        if path.suffix == ".nc":
-            ds.to_netcdf(path, engine="scipy")
-        elif path.suffix == ".csv":
-            names = ["time", *ds.data_vars]
-            header = ",".join(f"{n} [{ds[n].attrs['units']}]" for n in names)
-            table = np.column_stack([ds[n].values for n in names])
-            np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.9g")
-        else:
-            raise ValueError(f"path must end in .nc or .csv; got {str(path)!r}")
-        return path
-
-
 def _check_step(duration: float, dt: float, record_dt: float | None) -> int:
     require_time_step("dt", dt)
     if not (np.isfinite(duration) and dt <= duration <= 1e6):
         raise ValueError(f"duration must be in [dt, 1e6] s; got {duration!r}")
     return 1 if record_dt is None else steps_per_interval("record_dt", record_dt, "dt", dt)
+
+
+_SCHEDULE_FORMS = (
+    "a number, an array of one value per step, or a function of time [s] (vectorised or "
+    "scalar-only)"
+)
+
+
+def _schedule_array(values: object, what: str) -> FloatArray:
+    if isinstance(values, (bool, np.bool_, str, bytes)):
+        raise TypeError(f"resistance must be {_SCHEDULE_FORMS}; {what} {values!r}")
+    try:
+        return np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"resistance must be {_SCHEDULE_FORMS}; {what} {values!r}") from None
+
+
+def _call_schedule(function: Callable[..., ArrayLike], t: FloatArray) -> FloatArray:
+    """``function`` at the step times: vectorised if it takes the array, else per time."""
+    try:
+        values = np.broadcast_to(np.asarray(function(t), dtype=float), t.shape).copy()
+    except (TypeError, ValueError):  # e.g. ``lambda t: 0.5 if t > 3 else 50.0``
+        values = np.empty_like(t)
+        for i, ti in enumerate(t.tolist()):
+            value = function(ti)
+            values[i:i + 1] = _schedule_array(value, f"resistance({ti:g}) returned")
+            if np.ndim(value) != 0 and np.size(value) != 1:
+                raise TypeError(
+                    f"resistance({ti:g}) must return one value [ohm]; got {value!r}"
+                ) from None
+    return values
 
 
 def _resistance_schedule(
@@ -365,76 +176,65 @@ def _resistance_schedule(
     if resistance is None:
         values = np.array([pto.load.R], dtype=float)
     elif callable(resistance):
-        t = dt * np.arange(n_steps, dtype=float)
-        values = np.broadcast_to(np.asarray(resistance(t), dtype=float), t.shape).copy()
+        values = _call_schedule(resistance, dt * np.arange(n_steps, dtype=float))
     else:
-        values = np.atleast_1d(np.asarray(resistance, dtype=float)).copy()
-        if values.size not in (1, n_steps):
+        values = _schedule_array(resistance, "got").copy()
+        if values.ndim != 1 or values.size not in (1, n_steps):
             raise ValueError(
-                f"resistance must be a number, a callable of time or an array of one value "
-                f"per step ({n_steps}); got an array of {values.size}"
+                f"resistance must be {_SCHEDULE_FORMS}; got an array of shape "
+                f"{np.shape(resistance)} for {n_steps} steps"
             )
-    bad = ~(np.isfinite(values) & (values > 0) & (values <= 1e6))
+    bad = ~(np.isfinite(values) & (values > 0) & (values <= MAX_RESISTANCE))
     if np.any(bad):
         raise ValueError(
-            f"resistance must be in (0, 1e6] ohm at every step; got {values[bad][0]!r}"
+            f"resistance must be in (0, {MAX_RESISTANCE:g}] ohm at every step; got "
+            f"{values[bad][0]!r} at step {int(np.flatnonzero(bad)[0])}"
         )
     return values
 
 
-@dataclass(frozen=True)
-class _KernelPTO:
-    """Kernel arguments describing the PTO (see :func:`wave_to_wire_run`)."""
+class Interval(NamedTuple):
+    """What one control interval did (:meth:`Simulator.run_interval`).
 
-    pto_kind: int
-    gen: FloatArray
-    circ: FloatArray
-    load_kind: int
-    load: FloatArray
-    damping: float = 0.0
-    inductance: float = 0.0
-    capacitance: float = 0.0
-    initial_dc_voltage: float = 0.0
+    The arrays are the simulator's own buffers, overwritten by the next interval: copy
+    them to keep them.
 
-    @classmethod
-    def from_config(cls, config: WECConfig) -> _KernelPTO:
-        pto = config.pto
-        if not isinstance(pto, GeneratorPTO):
-            return cls(PTO_DAMPER, np.zeros(5), np.zeros(5), LOAD_RESISTIVE, np.zeros(3), pto.c)
-        load = pto.load
-        circ = np.array(
-            [
-                pto.phase_inductance,
-                pto.generator.stator_resistance,
-                pto.cable.resistance,
-                pto.rectifier.forward_voltage,
-                pto.rectifier.on_resistance,
-            ]
-        )
-        gen = pto.generator.kernel_parameters()
-        if isinstance(load, ACResistiveLoad):
-            factor = load.star_equivalent / load.R
-            return cls(
-                PTO_AC, gen, circ, LOAD_RESISTIVE, np.array([0.0, 0.0, factor]),
-                inductance=pto.phase_inductance,
-            )  # fmt: skip
-        cap = load.C if isinstance(load, (RCLoad, BatteryLoad)) else 0.0
-        source = load.E if isinstance(load, BatteryLoad) else 0.0
-        load_kind = {ResistiveLoad: LOAD_RESISTIVE, RCLoad: LOAD_RC, BatteryLoad: LOAD_BATTERY}[
-            type(load)
-        ]
-        return cls(
-            PTO_RECTIFIER, gen, circ, load_kind, np.array([cap, source, 0.0]),
-            inductance=pto.phase_inductance, capacitance=cap, initial_dc_voltage=source,
-        )  # fmt: skip
+    Attributes
+    ----------
+    work : ndarray, shape (N_WORK,)
+        Work integrals of :data:`WORK_TERMS` over the interval [J].
+    series : ndarray, shape (N_SERIES,)
+        :data:`SERIES` at the interval's end (units as in ``SimulationResult``).
+    eta : float
+        Wave elevation at the buoy axis at the interval's end [m].
+    """
+
+    work: FloatArray
+    series: FloatArray
+    eta: float
 
 
-def _radiation_model(config: WECConfig) -> RadiationStateSpace:
-    if config.radiation == type(config.radiation)():
-        return config.hydro.radiation_state_space
-    return fit_radiation_state_space(
-        config.hydro, config.radiation.fit_tolerance, config.radiation.max_order
-    )
+@dataclass(frozen=True, eq=False)
+class SimulatorSnapshot:
+    """The whole state of a :class:`Simulator` at one instant (see :meth:`Simulator.snapshot`).
+
+    Holds copies of the state arrays and references to the (immutable) wave tables in
+    use, so that a restored simulator steps through bit-identically the same values.
+    """
+
+    step_index: int
+    plant_state: PlantState
+    last_series: FloatArray
+    last_work: FloatArray
+    state_current: bool
+    excitation: HermiteTable
+    elevation: HermiteTable
+
+
+def _pto_kind(config: WECConfig) -> PTOKind:
+    if not isinstance(config.pto, GeneratorPTO):
+        return PTOKind.DAMPER
+    return PTOKind.AC_LOAD if isinstance(config.pto.load, ACResistiveLoad) else PTOKind.DC_LOAD
 
 
 class Simulator:
@@ -481,6 +281,13 @@ class Simulator:
         initial_velocity: float = 0.0,
         backend: Literal["numba", "python"] = "numba",
     ) -> None:
+        if not isinstance(config, WECConfig):
+            raise TypeError(f"config must be a WECConfig; got {type(config).__name__}")
+        if wave is not None and not isinstance(wave, (Wave, PrescribedMotion)):
+            raise TypeError(
+                "wave must be a Wave (RegularWave, IrregularWave, ...), a PrescribedMotion "
+                f"or None for calm water; got {wave!r}"
+            )
         _check_step(max(horizon, dt), dt, None)
         if backend not in ("numba", "python"):
             raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
@@ -500,34 +307,42 @@ class Simulator:
             if not (np.isfinite(ramp) and ramp >= 0.0):
                 raise ValueError(f"ramp_duration must be >= 0 s; got {ramp_duration!r}")
             force = config.hydro.excitation_at(components.omega) * components.complex_amplitude
+            self.drive = Drive.WAVE
         else:
             components = WaveComponents(np.array([1.0]), np.array([0.0]), np.array([0.0]))
             ramp, force = 0.0, np.zeros(1, dtype=complex)
+            self.drive = Drive.CALM if wave is None else Drive.PRESCRIBED_MOTION
         self.components = components
         self.ramp_duration = ramp
         self.amplitude_rate = float(amplitude_rate)
         self._force_amplitude = force
         self._tabulate(0.0, max(horizon, dt) + dt)
-        self.pto = _KernelPTO.from_config(config)
-        self.mech = _mechanical_parameters(config, self.pto.damping)
-        self.radiation = _radiation_model(config)
-        self._pack_arguments()
-        self.kernel = wave_to_wire_run if backend == "numba" else wave_to_wire_run_reference
+        self.radiation = radiation_model(config)
+        self.model = plant_model(config, self.radiation)
+        self.pto_kind = _pto_kind(config)
+        self.backend = backend
+        self._run = wave_to_wire_run if backend == "numba" else wave_to_wire_run_reference
+        self._interval_kernel = (
+            control_interval if backend == "numba" else control_interval_reference
+        )
+        self._interval_entry: Callable[..., float] | None = None
         self.step_index = 0
-        self.y = np.zeros(2 + self.radiation.order)
-        self.elec = np.zeros(N_ELEC)
-        self.elec[3] = self.pto.initial_dc_voltage  # a battery load starts charged to E
-        self.work = np.zeros(N_WORK)
-        self._last_state = np.zeros((1, N_SERIES))
-        self._last_work = np.zeros((1, N_WORK))
+        pto = self.model.pto
+        self.initial_dc_voltage = pto.load.source_voltage  # a battery load starts charged to E
+        self.plant_state = PlantState.at_rest(self.radiation.order, self.initial_dc_voltage)
+        self._last = Recording.rows(1, every=1)
+        self._work_delta = np.zeros(N_WORK)
+        self._resistance = np.ones(1)
         self._state_current = True
         if self.motion is not None:
             initial_position = float(self.motion.position(np.zeros(1))[0])
             initial_velocity = float(self.motion.velocity(np.zeros(1))[0])
-        self.y[0], self.y[1] = initial_position, initial_velocity
-        self._last_state[0, :2] = initial_position, initial_velocity
-        self._last_state[0, 2] = -self.pto.damping * initial_velocity
-        self._last_state[0, 9] = self.pto.initial_dc_voltage
+        y = self.plant_state.mechanical
+        y[0], y[1] = initial_position, initial_velocity
+        last = self._last.series[0]
+        last[POSITION], last[VELOCITY] = initial_position, initial_velocity
+        last[PTO_FORCE] = -pto.damping * initial_velocity
+        last[DC_VOLTAGE] = self.initial_dc_voltage
 
     # ---------------------------------------------------------------- wave tables
     def _envelope(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -538,28 +353,26 @@ class Simulator:
 
     def _tabulate(self, t0: float, t_end: float) -> None:
         omega = self.components.omega
-        self.excitation = HermiteTable.from_harmonics(
+        excitation = HermiteTable.from_harmonics(
             omega, self._force_amplitude, t_end, envelope=self._envelope, t0=t0
         )
-        self.elevation = HermiteTable.from_harmonics(
+        elevation = HermiteTable.from_harmonics(
             omega, self.components.complex_amplitude, t_end, envelope=self._envelope, t0=t0
         )
+        self._use_tables(excitation, elevation)
 
-    def _pack_arguments(self) -> None:
-        """The kernel arguments that change only with the wave table."""
-        ss, exc, pto = self.radiation, self.excitation, self.pto
-        self.model_arguments = (
-            self.mech,
-            ss.bands,
-            ss.B,
-            ss.C,
-            exc.t0,
-            exc.h,
-            exc.value,
-            exc.slope,
-        )
-        self.pto_arguments = (pto.pto_kind, pto.gen, pto.circ, pto.load_kind, pto.load)
+    def _use_tables(self, excitation: HermiteTable, elevation: HermiteTable) -> None:
+        self.excitation, self.elevation = excitation, elevation
+        self._excitation_table = excitation.kernel_table()
+        self._elevation_table = elevation.kernel_table()
 
+    def _ensure_tabulated(self, n_steps: int) -> None:
+        """Extend the wave tables if the next ``n_steps`` steps run past them."""
+        t_end = (self.step_index + n_steps) * self.dt
+        if t_end + self.dt > self.excitation.t_end:
+            self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
+
+    # ---------------------------------------------------------------- state
     @property
     def time(self) -> float:
         """Current time [s]."""
@@ -570,107 +383,160 @@ class Simulator:
         if not self._state_current:
             raise RuntimeError(
                 "the last advance() did not record its final step (n_steps was not a "
-                "multiple of record_every)"
+                "multiple of the record interval)"
             )
-        values = {name: float(self._last_state[0, k]) for k, name in enumerate(SERIES)}
+        values = {name: float(v) for name, v in zip(SERIES, self._last.series[0], strict=True)}
         values["eta"] = float(self.elevation(self.time))
         return values
 
-    # ---------------------------------------------------------------- stepping
-    def prepare(self, n_steps: int) -> None:
-        """Make sure the wave tables cover the next ``n_steps`` steps."""
-        t_end = (self.step_index + n_steps) * self.dt
-        if t_end + self.dt > self.excitation.t_end:
-            self._tabulate(self.time, t_end + max(600.0, 10 * n_steps * self.dt))
-            self._pack_arguments()
+    @property
+    def last_series(self) -> FloatArray:
+        """:data:`SERIES` after the last recorded step (a copy)."""
+        return self._last.series[0].copy()
 
-    def commit(self, n_steps: int) -> None:
+    @property
+    def work(self) -> dict[str, float]:
+        """Cumulative work integrals of :data:`WORK_TERMS` since ``t = 0`` [J]."""
+        return dict(zip(WORK_TERMS, self.plant_state.work.tolist(), strict=True))
+
+    def snapshot(self) -> SimulatorSnapshot:
+        """A copy of the whole state; :meth:`restore` returns to it exactly."""
+        return SimulatorSnapshot(
+            step_index=self.step_index,
+            plant_state=self.plant_state.copy(),
+            last_series=self._last.series.copy(),
+            last_work=self._last.work.copy(),
+            state_current=self._state_current,
+            excitation=self.excitation,
+            elevation=self.elevation,
+        )
+
+    def restore(self, snapshot: SimulatorSnapshot) -> None:
+        """Return to the state of ``snapshot`` (taken from this simulator)."""
+        if not isinstance(snapshot, SimulatorSnapshot):
+            raise TypeError(f"snapshot must be a SimulatorSnapshot; got {type(snapshot).__name__}")
+        if snapshot.plant_state.mechanical.shape != self.plant_state.mechanical.shape:
+            raise ValueError("snapshot was taken from a simulator of another converter")
+        self.step_index = snapshot.step_index
+        self.plant_state.assign(snapshot.plant_state)
+        self._last.series[:] = snapshot.last_series
+        self._last.work[:] = snapshot.last_work
+        self._state_current = snapshot.state_current
+        self._use_tables(snapshot.excitation, snapshot.elevation)
+
+    # ---------------------------------------------------------------- stepping
+    def _commit(self, n_steps: int) -> None:
         """Account for ``n_steps`` steps taken by the kernel; raise if the state diverged."""
         self.step_index += n_steps
         if not (
-            math.isfinite(self.y[1])
-            and math.isfinite(self.elec[3])
-            and math.isfinite(self.work[2])
+            math.isfinite(self.plant_state.mechanical[1])
+            and math.isfinite(self.plant_state.electrical[3])
+            and math.isfinite(self.plant_state.work[PTO_WORK])
         ):
             raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
 
+    def _motion(self, n_steps: int) -> PrescribedMotionTable:
+        if self.motion is None:
+            return _NO_MOTION
+        half = self.dt * (self.step_index + 0.5 * np.arange(2 * n_steps + 1, dtype=float))
+        motion_z = np.ascontiguousarray(self.motion.position(half), dtype=float)
+        motion_v = np.ascontiguousarray(self.motion.velocity(half), dtype=float)
+        if not (np.all(np.isfinite(motion_z)) and np.all(np.isfinite(motion_v))):
+            raise ValueError("the prescribed motion returned non-finite values")
+        return PrescribedMotionTable(motion_z, motion_v)
+
     def advance(
-        self,
-        n_steps: int,
-        resistance: FloatArray,
-        *,
-        record_every: int | None = None,
-        out_state: FloatArray | None = None,
-        out_work: FloatArray | None = None,
-        record_start: int = 0,
+        self, n_steps: int, resistance: FloatArray, *, record: Recording | None = None
     ) -> None:
         """Advance ``n_steps`` steps of ``dt`` holding or scheduling the load resistance.
 
         Parameters
         ----------
         n_steps : int
-            Steps to take.
+            Steps to take, >= 1.
         resistance : ndarray, shape (1,) or (n_steps,)
-            Load resistance [ohm], one value or one per step (validated by the caller).
-        record_every, out_state, out_work, record_start
-            Where to record (see :func:`wave_to_wire_run`); by default only the state after
-            the last step is kept (:meth:`state`, :attr:`work`).
+            Load resistance [ohm], one value or one per step, each in (0, 1e6].
+        record : Recording, optional
+            Where to record (see :func:`~wec_gym.physics.kernel.wave_to_wire_run`); by
+            default only the state after the last step is kept (:meth:`state`).
         """
-        self.prepare(n_steps)
-        if out_state is None or out_work is None:
-            record_every, out_state, out_work, record_start = (
-                n_steps, self._last_state, self._last_work, 0
-            )  # fmt: skip
-        elif record_every is None:
-            raise ValueError("record_every is needed with out_state and out_work")
-        if self.motion is not None:
-            half = self.dt * (self.step_index + 0.5 * np.arange(2 * n_steps + 1, dtype=float))
-            motion_z = np.ascontiguousarray(self.motion.position(half), dtype=float)
-            motion_v = np.ascontiguousarray(self.motion.velocity(half), dtype=float)
-            if not (np.all(np.isfinite(motion_z)) and np.all(np.isfinite(motion_v))):
-                raise ValueError("the prescribed motion returned non-finite values")
-        else:
-            motion_z = motion_v = _EMPTY
-        self.kernel(
-            self.y, self.elec, self.work, self.step_index, self.dt, n_steps, record_every,
-            record_start, *self.model_arguments, motion_z, motion_v, *self.pto_arguments,
-            resistance, out_state, out_work,
+        if int(n_steps) != n_steps or n_steps < 1:
+            raise ValueError(f"n_steps must be an integer >= 1; got {n_steps!r}")
+        n_steps = int(n_steps)
+        resistance = np.ascontiguousarray(resistance, dtype=float)
+        if resistance.ndim != 1 or resistance.size not in (1, n_steps):
+            raise ValueError(
+                f"resistance must hold 1 or n_steps = {n_steps} values [ohm]; got shape "
+                f"{resistance.shape}"
+            )
+        if not np.all((resistance > 0.0) & (resistance <= MAX_RESISTANCE)):
+            raise ValueError(
+                f"resistance must be in (0, {MAX_RESISTANCE:g}] ohm; got {resistance!r}"
+            )
+        self._ensure_tabulated(n_steps)
+        if record is None:
+            record = Recording(n_steps, 0, self._last.series, self._last.work)
+        elif not (
+            record.every >= 1
+            and record.start >= 0
+            and record.start + n_steps // record.every <= min(len(record.series), len(record.work))
+            and record.series.shape[1:] == (N_SERIES,)
+            and record.work.shape[1:] == (N_WORK,)
+        ):
+            raise ValueError(
+                f"record must have every >= 1 and room for rows {record.start} to "
+                f"{record.start + n_steps // max(record.every, 1) - 1} of {N_SERIES} series "
+                f"and {N_WORK} work columns; got every={record.every}, start={record.start}, "
+                f"series {record.series.shape}, work {record.work.shape}"
+            )
+        self._run(
+            self.plant_state, self.model, self._excitation_table, self._motion(n_steps),
+            self.step_index, self.dt, n_steps, resistance, record,
         )  # fmt: skip
-        self.commit(n_steps)
-        if out_state is not self._last_state:
-            if n_steps % record_every == 0:
-                self._last_state[0] = out_state[record_start + n_steps // record_every - 1]
+        self._commit(n_steps)
+        if record.series is not self._last.series:
+            if n_steps % record.every == 0:
+                row = record.start + n_steps // record.every - 1
+                self._last.series[0] = record.series[row]
+                self._last.work[0] = record.work[row]
                 self._state_current = True
             else:
                 self._state_current = False  # the last steps were not recorded
         else:
             self._state_current = True
 
+    def run_interval(self, n_steps: int, resistance: float) -> Interval:
+        """Hold ``resistance`` [ohm] for ``n_steps`` steps: one control interval.
 
-_EMPTY = np.zeros(0)
+        The environment's step: one compiled call that advances the plant, sums the
+        interval's work integrals and reads the elevation at its end. Only for waves or
+        calm water (a prescribed motion goes through :meth:`advance`).
+
+        Returns
+        -------
+        Interval
+            The interval's work integrals [J], the recorded series at its end and the
+            wave elevation [m] (buffers reused by the next call).
+        """
+        if self.motion is not None:
+            raise ValueError("run_interval drives free mechanics; use advance() with a motion")
+        if not (0.0 < resistance <= MAX_RESISTANCE):
+            raise ValueError(f"resistance must be in (0, {MAX_RESISTANCE:g}] ohm; got {resistance!r}")
+        self._ensure_tabulated(n_steps)
+        self._resistance[0] = resistance
+        arguments = (
+            self.plant_state, self.model, self._excitation_table, self._elevation_table,
+            self.step_index, self.dt, n_steps, self._resistance, self._last, self._work_delta,
+        )  # fmt: skip
+        if self._interval_entry is None:
+            self._interval_entry = compiled_entry(self._interval_kernel, *arguments)
+        eta = self._interval_entry(*arguments)
+        self._commit(n_steps)
+        self._state_current = True
+        return Interval(self._work_delta, self._last.series[0], eta)
 
 
-def _mechanical_parameters(config: WECConfig, damping: float) -> FloatArray:
-    """The kernel's ``mech`` array (see :data:`N_MECH`)."""
-    extra = config.extra_force
-    stop, stop_stiffness = np.inf, 0.0
-    if isinstance(config.pto, GeneratorPTO) and config.pto.generator.end_stop_position is not None:
-        stop = config.pto.generator.end_stop_position
-        stop_stiffness = config.pto.generator.end_stop_stiffness
-    mech = np.array(
-        [
-            config.inertia,
-            config.buoy.hydrostatic_stiffness,
-            0.0 if extra is None else extra.stiffness,
-            0.0 if extra is None else extra.damping,
-            0.0 if extra is None else extra.quadratic_drag,
-            stop,
-            stop_stiffness,
-            damping,
-        ]
-    )
-    assert mech.size == N_MECH
-    return mech
+_NO_MOTION = PrescribedMotionTable.none()
 
 
 def simulate(
@@ -740,23 +606,23 @@ def simulate(
         "radiation": radiation,
         "ramp_duration": sim.ramp_duration,
         "pto": repr(config.pto.load) if isinstance(config.pto, GeneratorPTO) else "damper",
+        "pto_kind": sim.pto_kind.value,
+        "drive": sim.drive.value,
         "input": repr(wave) if sim.motion is None else sim.motion.description,
         "prescribed_motion": int(sim.motion is not None),
     }
     n_rec = n_steps // record_every + 1
-    out_state = np.zeros((n_rec, N_SERIES))
-    out_work = np.zeros((n_rec, N_WORK))
-    out_state[0] = sim._last_state[0]
-    out_state[0, 11] = r_schedule[0]
+    record = Recording.rows(n_rec, record_every, start=1)
+    record.series[0] = sim.last_series
+    record.series[0, LOAD_RESISTANCE] = r_schedule[0]
     if radiation == "convolution":
-        if record_every != 1 or sim.pto.pto_kind != PTO_DAMPER or sim.motion is not None:
+        if record_every != 1 or sim.pto_kind is not PTOKind.DAMPER or sim.motion is not None:
             raise ValueError("the convolution path takes a damper PTO, waves and record_dt = dt")
         irf = impulse_response(config.hydro, dt * np.arange(round(30.0 / dt)))
-        exc = sim.excitation
         heave_run_convolution(
-            initial_position, initial_velocity, dt, n_steps, sim.mech[0], sim.mech[1], irf,
-            sim.pto.damping, sim.mech[2:5].copy(), exc.t0, exc.h, exc.value, exc.slope,
-            out_state, out_work,
+            initial_position, initial_velocity, dt, n_steps, sim.model.mechanics,
+            sim.model.pto.damping, irf, sim.excitation.kernel_table(), record.series,
+            record.work,
         )  # fmt: skip
     else:
         attrs.update(
@@ -771,24 +637,23 @@ def simulate(
                 sim.advance(
                     steps,
                     r_schedule[done : done + steps] if r_schedule.size > 1 else r_schedule,
-                    record_every=record_every,
-                    out_state=out_state,
-                    out_work=out_work,
-                    record_start=1 + done // record_every,
+                    record=record._replace(start=1 + done // record_every),
                 )
                 done += steps
                 bar.update(steps)
 
     time: FloatArray = np.arange(n_rec, dtype=np.float64) * (dt * record_every)
     series = {"eta": sim.elevation(time), "excitation_force": sim.excitation(time)}
-    series.update({name: out_state[:, k].copy() for k, name in enumerate(SERIES)})
+    series.update({name: record.series[:, k].copy() for k, name in enumerate(SERIES)})
     return SimulationResult(
         time=time,
         series=series,
-        work={name: out_work[:, k].copy() for k, name in enumerate(WORK_TERMS)},
+        work={name: record.work[:, k].copy() for k, name in enumerate(WORK_TERMS)},
         inertia=config.inertia,
         stiffness=config.buoy.hydrostatic_stiffness,
-        phase_inductance=sim.pto.inductance,
-        capacitance=sim.pto.capacitance,
+        phase_inductance=sim.model.pto.circuit.phase_inductance,
+        capacitance=sim.model.pto.load.capacitance,
+        pto_kind=sim.pto_kind,
+        drive=sim.drive,
         attrs=attrs,
     )

@@ -1,0 +1,185 @@
+"""``EnvConfig``: every argument of the environment, validated, as one frozen value."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..physics.checks import require_time_step, steps_per_interval
+from ..physics.circuit import ACResistiveLoad
+from ..physics.config import GeneratorPTO, WECConfig
+from ..physics.constants import DEFAULT_RESISTANCE_RANGE
+from ..physics.serialization import from_dict, to_dict
+from .observations import DEFAULT_OBSERVATIONS, ObservationLayout
+from .sea_states import SeaState, SeaStateDistribution
+
+__all__ = ["EnvConfig"]
+
+
+def _number(name: str, value: Any, low: float, high: float, *, low_open: bool = False) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
+        raise TypeError(f"{name} must be a number; got {value!r}")
+    v = float(value)
+    ok = math.isfinite(v) and (v > low if low_open else v >= low) and v <= high
+    if not ok:
+        bracket = "(" if low_open else "["
+        raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
+    return v
+
+
+def _integer(name: str, value: Any, low: int, high: int) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
+    if not low <= value <= high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """The arguments of :class:`~wec_gym.envs.WaveToWireEnv`, checked when made.
+
+    Every field is also a keyword of the environment and of ``gymnasium.make``;
+    :meth:`to_dict` and :meth:`from_dict` turn it into plain data and back (run logs,
+    rebuilding evaluation environments).
+
+    Parameters
+    ----------
+    config : WECConfig
+        The converter; its PTO must be a ``GeneratorPTO`` with a DC load. Default
+        ``WECConfig.paper()``.
+    sea_state : SeaState or SeaStateDistribution
+        The sea, or a scatter drawn at every reset.
+    ctrl_dt : float
+        Control interval, a whole multiple of ``sim_dt`` [s].
+    sim_dt : float
+        Integration step [s].
+    resistance_range : (float, float)
+        ``(R_min, R_max)`` of the action's log map [ohm].
+    reward_scale : float
+        Reward per J of load energy [1/J].
+    observations : tuple of str
+        Observed signals (keys of ``OBSERVABLES``).
+    history : int
+        Samples of each signal in the observation.
+    warmup : float
+        Simulated time before the first observation [s].
+    episode_duration : float
+        Time the wave is tabulated for at reset (it extends itself) [s].
+    sea_state_drift : float
+        Relative change of the wave amplitude per hour [1/h].
+    n_components : int
+        Harmonic components of the irregular wave.
+    """
+
+    config: WECConfig = field(default_factory=WECConfig.paper)
+    sea_state: SeaState | SeaStateDistribution = field(default_factory=SeaState)
+    ctrl_dt: float = 0.25
+    sim_dt: float = 1e-3
+    resistance_range: tuple[float, float] = DEFAULT_RESISTANCE_RANGE
+    reward_scale: float = 1e-3
+    observations: tuple[str, ...] = DEFAULT_OBSERVATIONS
+    history: int = 1
+    warmup: float = 60.0
+    episode_duration: float = 300.0
+    sea_state_drift: float = 0.0
+    n_components: int = 200
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        if self.config is None:
+            set_(self, "config", WECConfig.paper())
+        if not isinstance(self.config, WECConfig):
+            raise TypeError(f"config must be a WECConfig; got {type(self.config).__name__}")
+        pto = self.config.pto
+        if not isinstance(pto, GeneratorPTO) or isinstance(pto.load, ACResistiveLoad):
+            raise ValueError(
+                "config.pto must be a GeneratorPTO with a DC load (ResistiveLoad, RCLoad or "
+                f"BatteryLoad); got {pto!r}"
+            )
+        if self.sea_state is None:
+            set_(self, "sea_state", SeaState())
+        if not isinstance(self.sea_state, (SeaState, SeaStateDistribution)):
+            raise TypeError(
+                "sea_state must be a SeaState or SeaStateDistribution; got "
+                f"{type(self.sea_state).__name__}"
+            )
+        require_time_step("sim_dt", self.sim_dt)
+        set_(self, "sim_dt", _number("sim_dt", self.sim_dt, 1e-5, 0.1))
+        set_(self, "ctrl_dt", _number("ctrl_dt", self.ctrl_dt, 0.0, 3600.0, low_open=True))
+        steps_per_interval("ctrl_dt", self.ctrl_dt, "sim_dt", self.sim_dt)
+        try:
+            r_min, r_max = self.resistance_range
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"resistance_range must be (R_min, R_max) [ohm]; got {self.resistance_range!r}"
+            ) from None
+        r_min = _number("resistance_range[0]", r_min, 0.0, 1e6, low_open=True)
+        r_max = _number("resistance_range[1]", r_max, 0.0, 1e6, low_open=True)
+        if not r_min < r_max:
+            raise ValueError(
+                "resistance_range must be (R_min, R_max) with 0 < R_min < R_max <= 1e6 ohm; "
+                f"got {self.resistance_range!r}"
+            )
+        set_(self, "resistance_range", (r_min, r_max))
+        set_(self, "reward_scale", _number("reward_scale", self.reward_scale, 0.0, 1e6, low_open=True))
+        layout = ObservationLayout(self.observations, self.history)
+        set_(self, "observations", layout.names)
+        set_(self, "history", int(layout.history))
+        set_(self, "warmup", _number("warmup", self.warmup, 0.0, 3600.0))
+        set_(
+            self,
+            "episode_duration",
+            _number("episode_duration", self.episode_duration, self.ctrl_dt, 1e5),
+        )
+        set_(
+            self,
+            "sea_state_drift",
+            _number("sea_state_drift", self.sea_state_drift, -1.0, 10.0, low_open=True),
+        )
+        set_(self, "n_components", _integer("n_components", self.n_components, 10, 5000))
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def n_substeps(self) -> int:
+        """Integration steps per control interval."""
+        return steps_per_interval("ctrl_dt", self.ctrl_dt, "sim_dt", self.sim_dt)
+
+    @property
+    def observation_layout(self) -> ObservationLayout:
+        """Where each observed sample sits."""
+        return ObservationLayout(self.observations, self.history)
+
+    @property
+    def episode_steps(self) -> int:
+        """Control intervals in ``episode_duration``."""
+        return round(self.episode_duration / self.ctrl_dt)
+
+    def replace(self, **changes: Any) -> EnvConfig:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def kwargs(self) -> dict[str, Any]:
+        """The fields as keyword arguments of the environment or ``gymnasium.make``."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    # ------------------------------------------------------------------ plain data
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (numbers, strings, lists, dicts): JSON- and YAML-ready."""
+        out = to_dict(self, "env_config")
+        assert isinstance(out, dict)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
+        """Rebuild from :meth:`to_dict`'s output."""
+        if not isinstance(data, dict):
+            raise TypeError(f"data must be a dict from EnvConfig.to_dict; got {type(data).__name__}")
+        data = {"type": cls.__name__, **data}
+        out = from_dict(data, (cls, SeaState, SeaStateDistribution), "env_config")
+        assert isinstance(out, cls)
+        return out

@@ -1,0 +1,139 @@
+"""What the environment observes, and where each sample sits in the observation vector."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..physics.kernel_interface import SERIES
+
+__all__ = ["DEFAULT_OBSERVATIONS", "OBSERVABLES", "Observable", "ObservationLayout"]
+
+
+class Observable(NamedTuple):
+    """A signal the observation can hold.
+
+    Attributes
+    ----------
+    description : str
+        What it is.
+    scale : float
+        Divisor bringing the signal to order one [unit].
+    unit : str
+        Unit of the unscaled signal.
+    low, high : float
+        Bounds of the scaled value in the observation space (values beyond are clipped).
+    source : str
+        The recorded series it is read from (:data:`~wec_gym.physics.kernel_interface.SERIES`),
+        or ``"eta"`` (the wave table) or ``"resistance"`` (the action in force).
+    """
+
+    description: str
+    scale: float
+    unit: str
+    low: float
+    high: float
+    source: str
+
+
+#: The signals an observation can hold, by name.
+OBSERVABLES: dict[str, Observable] = {
+    "eta": Observable("wave elevation at the buoy", 1.0, "m", -20.0, 20.0, "eta"),
+    "velocity": Observable("buoy heave velocity", 1.0, "m/s", -20.0, 20.0, "velocity"),
+    "dc_voltage": Observable("DC-side voltage", 100.0, "V", 0.0, 100.0, "dc_voltage"),
+    "position": Observable("buoy heave position", 1.0, "m", -20.0, 20.0, "position"),
+    "resistance": Observable(
+        "load resistance in action units", 1.0, "-", -1.0, 1.0, "resistance"
+    ),
+    "dc_current": Observable("rectifier output current", 50.0, "A", 0.0, 100.0, "dc_current"),
+}
+DEFAULT_OBSERVATIONS = ("eta", "velocity", "dc_voltage")
+
+#: Source codes for the compiled sampler: a SERIES column, or these for the others.
+SOURCE_ETA, SOURCE_RESISTANCE = -1, -2
+
+
+@dataclass(frozen=True)
+class ObservationLayout:
+    """The observation vector: ``history`` samples of each of ``names``, oldest first.
+
+    Sample ``j`` (0 the oldest, ``history - 1`` the newest) of signal ``k`` sits at
+    ``j * len(names) + k``, each divided by its :class:`Observable` scale.
+
+    Parameters
+    ----------
+    names : tuple of str
+        Observed signals, keys of :data:`OBSERVABLES`.
+    history : int
+        Samples of each signal, one per control interval.
+    """
+
+    names: tuple[str, ...]
+    history: int = 1
+
+    def __post_init__(self) -> None:
+        names = (self.names,) if isinstance(self.names, str) else tuple(self.names)
+        unknown = [name for name in names if name not in OBSERVABLES]
+        if unknown or not names or len(set(names)) != len(names):
+            raise ValueError(
+                f"observations must be distinct names from {sorted(OBSERVABLES)}; got "
+                f"{self.names!r}"
+            )
+        object.__setattr__(self, "names", names)
+        if (
+            isinstance(self.history, bool)
+            or not isinstance(self.history, (int, np.integer))
+            or not 1 <= self.history <= 1000
+        ):
+            raise ValueError(f"history must be an integer in [1, 1000]; got {self.history!r}")
+
+    @property
+    def size(self) -> int:
+        """Length of the observation vector."""
+        return len(self.names) * self.history
+
+    def index(self, name: str, lag: int = 0) -> int:
+        """Position of ``name``'s sample ``lag`` control intervals before the newest.
+
+        Parameters
+        ----------
+        name : str
+            An observed signal.
+        lag : int
+            0 for the newest sample, up to ``history - 1``.
+        """
+        if name not in self.names:
+            raise KeyError(f"{name!r} is not observed; the observation holds {self.names}")
+        if isinstance(lag, bool) or int(lag) != lag or not 0 <= lag < self.history:
+            raise ValueError(f"lag must be an integer in [0, {self.history - 1}]; got {lag!r}")
+        return (self.history - 1 - int(lag)) * len(self.names) + self.names.index(name)
+
+    def labels(self) -> tuple[str, ...]:
+        """A label per entry: ``"velocity"`` for the newest sample, ``"velocity[-2]"`` two
+        intervals before."""
+        out = [""] * self.size
+        for name in self.names:
+            for lag in range(self.history):
+                out[self.index(name, lag)] = name if lag == 0 else f"{name}[-{lag}]"
+        return tuple(out)
+
+    def bounds(self) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """Lower and upper bounds of the scaled observation vector."""
+        low = np.tile([OBSERVABLES[n].low for n in self.names], self.history)
+        high = np.tile([OBSERVABLES[n].high for n in self.names], self.history)
+        return low.astype(np.float32), high.astype(np.float32)
+
+    def scales(self) -> NDArray[np.float64]:
+        """Scale of each observed signal (one sample row)."""
+        return np.array([OBSERVABLES[n].scale for n in self.names])
+
+    def sources(self) -> NDArray[np.int64]:
+        """Where each observed signal is read: a SERIES column or a source code."""
+        special = {"eta": SOURCE_ETA, "resistance": SOURCE_RESISTANCE}
+        sources = [OBSERVABLES[n].source for n in self.names]
+        return np.array(
+            [special[s] if s in special else SERIES.index(s) for s in sources], dtype=np.int64
+        )
