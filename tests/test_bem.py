@@ -21,6 +21,8 @@ from scipy.optimize import brentq
 pytest.importorskip("capytaine")
 
 from wec_gym.physics import bem
+from wec_gym.physics.hydro import HydroData, read_hydro_netcdf, write_hydro_netcdf
+from wec_gym.physics.waves import group_velocity, wavenumber
 
 pytestmark = pytest.mark.slow
 
@@ -36,7 +38,7 @@ QUICK_OMEGA = np.array([0.05, 0.8, 2.0])
 
 @pytest.fixture(scope="module")
 def shipped():
-    return bem.read_hydro_netcdf(DATASET)
+    return read_hydro_netcdf(DATASET)
 
 
 @pytest.fixture(scope="module")
@@ -114,9 +116,8 @@ def test_eigenfunction_reference_low_frequency_haskind():
     """Self-check of the reference: its Haskind excitation tends to K_h as omega -> 0."""
     w = 0.05
     _, b = _eigenfunction_heave(w, DIAMETER / 2.0, DRAFT, DEPTH)
-    k = bem.wavenumber(w, DEPTH, G)
-    cg = w / k / 2.0 * (1.0 + 2.0 * k * DEPTH / np.sinh(2.0 * k * DEPTH))
-    fe = np.sqrt(4.0 * RHO * G * cg * b / k)
+    k = wavenumber(w, DEPTH, G)
+    fe = np.sqrt(4.0 * RHO * G * group_velocity(w, DEPTH, G) * b / k)
     assert fe == pytest.approx(K_H, rel=2e-3)
 
 
@@ -222,15 +223,42 @@ def test_netcdf_round_trip(coarse, tmp_path):
     import xarray as xr
 
     path = tmp_path / "hydro.nc"
-    bem.write_hydro_netcdf(coarse, path)
+    write_hydro_netcdf(coarse, path)
     with xr.open_dataset(path, engine="scipy") as raw:
         assert raw["excitation"].dims == ("omega", "complex")
         assert raw["excitation"].dtype == np.float64
         assert list(raw["complex"].values) == ["re", "im"]
-    back = bem.read_hydro_netcdf(path)
+    back = read_hydro_netcdf(path)
     np.testing.assert_array_equal(back["excitation"].values, coarse["excitation"].values)
     np.testing.assert_array_equal(back["added_mass"].values, coarse["added_mass"].values)
-    assert back.attrs["mesh"] == coarse.attrs["mesh"]
+    assert back.attrs == coarse.attrs
+
+
+def test_result_has_the_layout_of_hydro_data(coarse, shipped):
+    """The BEM dataset and HydroData.to_xarray share one layout (names, dims, attributes)."""
+    assert set(coarse.variables) == set(shipped.variables)
+    for name in coarse.variables:
+        assert coarse[name].dims == shipped[name].dims, name
+        assert coarse[name].attrs == HydroData.default().to_xarray()[name].attrs, name
+    assert "deep water" in coarse.attrs["added_mass_inf_method"]
+
+
+def test_cylinder_hydro_data_wraps_the_computation(shipped, monkeypatch):
+    """cylinder_hydro_data (which replaces HydroData.cylinder) passes its options on."""
+    four = shipped.isel(omega=[0, 15, 39, 59])
+    seen = {}
+
+    def compute(**kwargs):
+        seen.update(kwargs)
+        return four
+
+    monkeypatch.setattr(bem, "compute_cylinder_hydrodynamics", compute)
+    data = bem.cylinder_hydro_data(3.0, 0.4, 15.0, rho=1000.0, resolution="coarse")
+    assert isinstance(data, HydroData)
+    assert seen == {
+        "diameter": 3.0, "draft": 0.4, "water_depth": 15.0, "rho": 1000.0, "resolution": "coarse"
+    }  # fmt: skip
+    np.testing.assert_array_equal(data.excitation, four["excitation"].values)
 
 
 @pytest.mark.parametrize(
@@ -256,11 +284,11 @@ def test_invalid_inputs_raise(kwargs, name):
         bem.compute_cylinder_hydrodynamics(**kwargs, progress=False)
 
 
-def test_wavenumber_dispersion():
-    w = np.array([0.05, 0.8, 3.0, 8.0])
-    k = bem.wavenumber(w, DEPTH, G)
-    np.testing.assert_allclose(G * k * np.tanh(k * DEPTH), w**2, rtol=1e-12)
-    np.testing.assert_allclose(bem.wavenumber(w, np.inf, G), w**2 / G)
+def test_haskind_damping_takes_hydro_data_or_a_dataset(shipped):
+    from_dataset = bem.haskind_damping(shipped)
+    from_data = bem.haskind_damping(HydroData.from_xarray(shipped))
+    np.testing.assert_array_equal(from_dataset.values, from_data.values)
+    assert from_dataset.attrs["units"] == "N s/m"
 
 
 def test_capytaine_is_imported_lazily(monkeypatch):

@@ -87,3 +87,77 @@ def test_sweep_writes_dataset_and_heat_map(tmp_path, capsys):
         assert ds["R_opt"].attrs["units"] == "ohm"
     assert out.with_suffix(".png").stat().st_size > 10_000
     assert "sweep of 2 sea states" in capsys.readouterr().out
+
+
+def test_bem_help_lists_the_options(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["bem", "--help"])
+    assert exit_info.value.code == 0
+    text = capsys.readouterr().out
+    for option in ("--output", "--diameter", "--draft", "--depth", "--rho", "--g",
+                   "--resolution", "--omega-min", "--omega-max", "--omega-step",
+                   "--no-convergence", "--no-progress", "pip install wec-gym[bem]"):  # fmt: skip
+        assert option in text, option
+
+
+def test_bem_help_does_not_import_capytaine():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from wec_gym.cli import main\n"
+        "try:\n    main(['bem', '--help'])\nexcept SystemExit:\n    pass\n"
+        "assert 'capytaine' not in sys.modules"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "--resolution" in done.stdout
+
+
+def test_bem_without_capytaine_says_what_to_install(tmp_path, monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "capytaine", None)  # makes `import capytaine` fail
+    out = tmp_path / "cylinder.nc"
+    code = main(["bem", "--output", str(out), "--omega-min", "1", "--omega-max", "1",
+                 "--resolution", "coarse", "--no-progress"])  # fmt: skip
+    assert code == 2
+    assert "pip install wec-gym[bem]" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_bem_reports_bad_values(tmp_path, capsys):
+    out = tmp_path / "cylinder.nc"
+    assert main(["bem", "--output", str(out), "--draft", "30"]) == 2
+    assert "draft" in capsys.readouterr().err
+    assert main(["bem", "--output", str(out), "--omega-min", "2", "--omega-max", "1"]) == 2
+    assert "omega_max" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_bem_writes_a_dataset_hydro_data_reads(tmp_path, capsys):
+    """Coarse mesh, four frequencies: a few seconds on one core."""
+    pytest.importorskip("capytaine")
+    from wec_gym.physics.hydro import HydroData
+
+    out = tmp_path / "cylinder.nc"
+    code = main(["bem", "--output", str(out), "--resolution", "coarse", "--omega-min", "0.5",
+                 "--omega-max", "2.0", "--omega-step", "0.5", "--no-progress"])  # fmt: skip
+    assert code == 0
+    assert f"wrote {out}: 4 frequencies" in capsys.readouterr().out
+    data = HydroData.from_netcdf(out)
+    np.testing.assert_allclose(data.omega, [0.5, 1.0, 1.5, 2.0])
+    assert data.attrs["diameter"] == 4.0 and data.attrs["water_depth"] == 20.0
+    shipped = HydroData.default()
+    np.testing.assert_allclose(data.added_mass, shipped.added_mass_at(data.omega), rtol=0.03)
+
+
+def test_python_m_bem_is_the_bem_command():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "wec_gym.physics.bem", "--help"],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "--omega-step" in done.stdout

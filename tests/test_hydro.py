@@ -1,11 +1,69 @@
-"""The shipped BEM data: physical consistency and the data class itself."""
+"""The shipped BEM data: physical consistency, the data class and the import layering."""
+
+import ast
+import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import wec_gym as wg
-from wec_gym.physics.hydro import wavenumber
-from wec_gym.physics.radiation import impulse_response, kramers_kronig_added_mass
+import wec_gym.physics
+from wec_gym.physics.radiation import (
+    fit_radiation_state_space,
+    impulse_response,
+    kramers_kronig_added_mass,
+)
+from wec_gym.physics.waves import group_velocity, wavenumber
+
+PHYSICS = Path(wec_gym.physics.__file__).parent
+
+#: The data layer of the physics core, lowest first: a module may import only those
+#: before it (bem and radiation both build on hydro and do not import each other).
+LAYERS = {"constants": 0, "waves": 1, "hydro": 2, "radiation": 3, "bem": 3}
+
+
+def imported_physics_modules(module: str, folder: Path = PHYSICS) -> set[str]:
+    """Every wec_gym.physics module of ``LAYERS`` that ``module`` imports in its source.
+
+    Imports inside functions and ``if TYPE_CHECKING:`` blocks count as well.
+    """
+    tree = ast.parse((folder / f"{module}.py").read_text())
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 1:  # from .x import y / from . import x
+                base = f"wec_gym.physics.{node.module}" if node.module else "wec_gym.physics"
+            elif node.level == 0:
+                base = node.module or ""
+            else:  # from ..x: above the physics package
+                base = "wec_gym"
+            names = [base] + [f"{base}.{alias.name}" for alias in node.names]
+        else:
+            continue
+        for name in names:
+            if name.startswith("wec_gym.physics."):
+                found.add(name.split(".")[2])
+    return found & set(LAYERS) - {module}
+
+
+@pytest.mark.parametrize("module", sorted(LAYERS))
+def test_data_layer_imports_point_one_way(module):
+    """constants <- waves <- hydro <- {radiation, bem}: no import, lazy or not, goes back up."""
+    upward = {m for m in imported_physics_modules(module) if LAYERS[m] >= LAYERS[module]}
+    assert not upward, f"{module}.py imports {sorted(upward)}"
+
+
+def test_layer_check_sees_lazy_imports(tmp_path):
+    """The check above finds imports hidden in functions (the old hydro -> bem, radiation)."""
+    source = (
+        "def f():\n    from .bem import compute_cylinder_hydrodynamics\n"
+        "def g():\n    import wec_gym.physics.radiation\n"
+    )
+    (tmp_path / "hydro.py").write_text(source)
+    assert imported_physics_modules("hydro", tmp_path) == {"bem", "radiation"}
 
 
 def test_dispersion_relation():
@@ -13,6 +71,19 @@ def test_dispersion_relation():
     k = wavenumber(w, 20.0)
     np.testing.assert_allclose(9.81 * k * np.tanh(20.0 * k), w**2, rtol=1e-12)
     np.testing.assert_allclose(wavenumber(w, np.inf), w**2 / 9.81)
+    assert wec_gym.physics.wavenumber is wavenumber
+
+
+def test_radiation_state_space_is_the_default_fit_cached_and_pickled(hydro):
+    """The property gives the default fit once per instance; a pickle carries it along."""
+    ss = hydro.radiation_state_space
+    assert hydro.radiation_state_space is ss
+    fresh = fit_radiation_state_space(hydro)
+    assert ss.order == fresh.order
+    np.testing.assert_allclose(ss.transfer(hydro.omega), fresh.transfer(hydro.omega))
+    copy = pickle.loads(pickle.dumps(hydro))
+    assert "radiation_state_space" in vars(copy)
+    np.testing.assert_array_equal(copy.radiation_state_space.A, ss.A)
 
 
 def test_haskind_capture_width_bound(hydro):
@@ -28,8 +99,7 @@ def test_haskind_capture_width_bound(hydro):
     rho, g, h = hydro.rho, hydro.g, hydro.water_depth
     w = hydro.omega
     k = wavenumber(w, h, g)
-    c_g = 0.5 * w / k * (1 + 2 * k * h / np.sinh(2 * k * h))
-    bound = 0.5 * rho * g * c_g / k
+    bound = 0.5 * rho * g * group_velocity(w, h, g) / k
     b = hydro.radiation_damping
     significant = w <= 5.0
     ratio = (np.abs(hydro.excitation) ** 2 / (8 * b))[significant] / bound[significant]
@@ -119,3 +189,14 @@ def test_invalid_data_is_rejected(hydro):
             hydrostatic_stiffness=hydro.hydrostatic_stiffness,
             displaced_mass=hydro.displaced_mass,
         )
+
+
+def test_radiation_state_space_needs_the_registered_fit(hydro, monkeypatch):
+    from wec_gym.physics import hydro as hydro_module
+
+    monkeypatch.setattr(hydro_module, "_radiation_fit", None)
+    fresh = wg.HydroData.from_xarray(hydro.to_xarray())
+    with pytest.raises(RuntimeError, match=r"wec_gym\.physics\.radiation"):
+        _ = fresh.radiation_state_space
+    with pytest.raises(TypeError, match="fit must be callable"):
+        hydro_module.register_radiation_fit(None)  # type: ignore[arg-type]

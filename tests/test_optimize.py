@@ -101,6 +101,76 @@ def test_history_figure(paper_config, tmp_path):
     assert path.stat().st_size > 10_000
 
 
+def test_wave_power_is_the_one_of_the_waves_module():
+    from wec_gym.physics import waves
+
+    assert wave_power is waves.wave_power
+
+
+def test_default_bounds_are_the_shared_resistance_range():
+    import inspect
+
+    from wec_gym.optimize import sweep_sea_states
+    from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
+
+    for function in (optimize_load, sweep_sea_states):
+        default = inspect.signature(function).parameters["bounds"].default
+        assert default == DEFAULT_RESISTANCE_RANGE
+
+
+PLOTTING_SCRIPT = """
+import sys
+from types import SimpleNamespace
+
+import matplotlib
+import numpy as np
+import xarray as xr
+
+matplotlib.use("svg")  # a user's choice, not Agg
+from wec_gym.optimize import LoadOptimum, plot_history, plot_sweep
+from wec_gym.plotting import plot_time_series
+
+out = sys.argv[1]
+opt = LoadOptimum(R=3.0, power=2e3, mechanical_power=3e3, history=[(1.0, 1e3), (3.0, 2e3)],
+                  n_simulations=2, unimodal=True)
+plot_history(opt, out + "/history.png")
+grid = np.ones((2, 2))
+ds = xr.Dataset({name: (("Hs", "Tp"), grid) for name in ("R_opt", "P_opt", "efficiency")},
+                coords={"Hs": [0.5, 1.0], "Tp": [6.0, 8.0]})
+plot_sweep(ds, out + "/sweep.png")
+t = np.linspace(0.0, 10.0, 101)
+result = SimpleNamespace(time=t, eta=np.sin(t), position=np.cos(t), velocity=-np.sin(t),
+                         pto_power=t, load_power=0.9 * t, dc_voltage=2 * t)
+plot_time_series(result, out + "/series.png", title="series")
+assert matplotlib.get_backend() == "svg", matplotlib.get_backend()
+assert "matplotlib.pyplot" not in sys.modules, "pyplot was imported"
+"""
+
+
+def test_figures_leave_the_users_backend_alone(tmp_path):
+    """plot_history, plot_sweep and plot_time_series neither switch nor load a backend."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", PLOTTING_SCRIPT, str(tmp_path)],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    for name in ("history", "sweep", "series"):
+        assert (tmp_path / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_no_figure_code_uses_pyplot_or_switches_the_backend():
+    from pathlib import Path
+
+    import wec_gym
+
+    root = Path(wec_gym.__file__).parent
+    for name in ("optimize.py", "plotting.py", "reproduction.py"):
+        source = (root / name).read_text()
+        for pattern in ("matplotlib.pyplot", "import pyplot", "matplotlib.use("):
+            assert pattern not in source, (name, pattern)
+
+
 def test_wave_power_deep_water_limit():
     """J = rho g^2 Hs^2 T_e / (64 pi) in deep water, within 1 %."""
     wave = wg.IrregularWave(Hs=2.0, Tp=5.0)

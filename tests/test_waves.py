@@ -10,9 +10,13 @@ from wec_gym.physics.signals import HermiteTable, cosine_ramp, harmonic_sum, tab
 from wec_gym.physics.waves import (
     SPECTRA,
     IrregularWave,
+    RealisedWave,
     RegularWave,
+    group_velocity,
     jonswap_spectrum,
     pierson_moskowitz_spectrum,
+    wave_power,
+    wavenumber,
 )
 
 SEA_STATES = [(0.8, 2 * np.pi / 0.8), (2.0, 8.0), (3.0, 12.0), (0.5, 4.0)]
@@ -168,3 +172,100 @@ def test_regular_wave_elevation():
         wave.components().elevation(t), 0.4 * np.cos(0.8 * t + 0.3), atol=1e-14
     )
     assert wave.height == 0.8
+
+
+# ---------------------------------------------------------------------- wave kinematics
+def dispersion_omega(k, h, g=9.81):
+    """omega(k) of the linear dispersion relation [rad/s]."""
+    return np.sqrt(g * k * np.tanh(k * h))
+
+
+@pytest.mark.parametrize("depth", [1.0, 20.0, 1000.0])
+def test_wavenumber_solves_the_dispersion_relation(depth):
+    w = np.array([0.01, 0.05, 0.8, 3.0, 8.0, 20.0])
+    k = wavenumber(w, depth)
+    np.testing.assert_allclose(9.81 * k * np.tanh(k * depth), w**2, rtol=1e-12)
+    assert k.shape == w.shape
+    np.testing.assert_allclose(wavenumber(w, np.inf), w**2 / 9.81, rtol=1e-15)
+
+
+def test_group_velocity_is_d_omega_d_k():
+    """c_g = d omega / d k: against a central difference of omega(k), within 1e-7."""
+    for depth in (2.0, 20.0):
+        w = np.array([0.1, 0.8, 2.0, 5.0])
+        k = wavenumber(w, depth)
+        dk = 1e-5 * k
+        numeric = (dispersion_omega(k + dk, depth) - dispersion_omega(k - dk, depth)) / (2 * dk)
+        np.testing.assert_allclose(group_velocity(w, depth), numeric, rtol=1e-7)
+
+
+def test_group_velocity_deep_water_limit():
+    """c_g -> g / (2 omega) as k h -> inf: within 1e-6 for k h >= 10, exact for h = inf."""
+    depth = 20.0
+    w = np.array([2.3, 4.0, 8.0, 30.0])  # k h = 10.8 ... 1800
+    assert np.all(wavenumber(w, depth) * depth >= 10.0)
+    np.testing.assert_allclose(group_velocity(w, depth), 9.81 / (2 * w), rtol=1e-6)
+    np.testing.assert_array_equal(group_velocity(w, np.inf), 9.81 / (2 * w))
+    # no overflow of sinh(2 k h) however deep the water
+    assert np.all(np.isfinite(group_velocity(w, 1e6)))
+
+
+def test_group_velocity_shallow_water_limit():
+    """c_g -> sqrt(g h) as k h -> 0, as sqrt(g h) (1 - (k h)^2 / 2).
+
+    Within 1e-4 for k h <= 0.01; the second-order coefficient -1/2 within 2 % for
+    k h = 0.003-0.03, which also checks that 2 k h / sinh(2 k h) keeps its precision.
+    """
+    depth = 1.0
+    shallow = np.sqrt(9.81 * depth)
+    w = np.array([0.01, 0.03, 0.09])
+    kh = wavenumber(w, depth) * depth
+    assert np.all(kh <= 0.03)
+    c_g = group_velocity(w, depth)
+    np.testing.assert_allclose(c_g[kh <= 0.01], shallow, rtol=1e-4)
+    np.testing.assert_allclose((c_g / shallow - 1.0) / kh**2, -0.5, rtol=0.02)
+
+
+@pytest.mark.parametrize("function", [wavenumber, group_velocity])
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        ((0.0, 20.0), "omega"),
+        ((-1.0, 20.0), "omega"),
+        ((np.nan, 20.0), "omega"),
+        ((np.array([0.5, np.inf]), 20.0), "omega"),
+        ((1.0, 0.0), "water_depth"),
+        ((1.0, -5.0), "water_depth"),
+        ((1.0, np.nan), "water_depth"),
+        ((1.0, 20.0, 0.0), "g must"),
+        ((1.0, 20.0, np.inf), "g must"),
+    ],
+)
+def test_bad_kinematics_arguments(function, args, match):
+    with pytest.raises(ValueError, match=match):
+        function(*args)
+
+
+def test_regular_wave_power():
+    """J = rho g a^2 c_g / 2 for a regular wave; rho g^2 a^2 / (4 omega) in deep water."""
+    wave = RegularWave(amplitude=0.4, omega=0.8)
+    expected = 0.5 * 1025.0 * 9.81 * 0.4**2 * group_velocity(0.8, 20.0)
+    assert wave_power(wave, 20.0) == pytest.approx(float(expected), rel=1e-12)
+    deep = 1025.0 * 9.81**2 * 0.4**2 / (4 * 0.8)
+    assert wave_power(wave, np.inf) == pytest.approx(deep, rel=1e-12)
+    assert wave_power(wave, np.inf, rho=1000.0) == pytest.approx(deep * 1000 / 1025, rel=1e-12)
+
+
+def test_irregular_wave_power_is_the_mean_of_its_realisations():
+    """The spectral J equals the mean component sum of 30 realisations within 1 %."""
+    sea = IrregularWave(Hs=1.5, Tp=7.0, seed=3)
+    realised = [
+        wave_power(RealisedWave(sea.components(np.random.default_rng(s)), 7.0), 20.0)
+        for s in range(30)
+    ]
+    assert np.mean(realised) == pytest.approx(wave_power(sea, 20.0), rel=0.01)
+
+
+def test_wave_power_rejects_a_bad_density():
+    with pytest.raises(ValueError, match="rho"):
+        wave_power(RegularWave(0.4, 0.8), 20.0, rho=0.0)

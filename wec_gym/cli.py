@@ -1,7 +1,10 @@
 """The ``wec-gym`` command line.
 
 ``wec-gym simulate`` runs the heave model in a regular or irregular wave, prints a
-power summary and writes the time series (netCDF or CSV) and a plot.
+power summary and writes the time series (netCDF or CSV) and a plot; ``optimize`` and
+``sweep`` search the best constant load; ``reproduce`` writes the seed-study page;
+``bem`` computes the hydrodynamic dataset of a cylinder with Capytaine (the ``bem``
+extra, imported only when the command runs).
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ def _non_negative(text: str) -> float:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``wec-gym`` and its subcommands."""
+    from .physics.constants import DEFAULT_RESISTANCE_RANGE
     from .physics.waves import SPECTRA
 
     parser = argparse.ArgumentParser(
@@ -73,8 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--duration", type=_positive, default=600.0, help="simulated time per evaluation [s]"
     )
     opt.add_argument("--seeds", type=int, nargs="+", default=[1], help="wave seeds averaged over")
-    opt.add_argument("--r-min", type=_positive, default=0.5, help="lowest resistance [ohm]")
-    opt.add_argument("--r-max", type=_positive, default=50.0, help="highest resistance [ohm]")
+    opt.add_argument("--r-min", type=_positive, default=DEFAULT_RESISTANCE_RANGE[0],
+                     help="lowest resistance [ohm]")  # fmt: skip
+    opt.add_argument("--r-max", type=_positive, default=DEFAULT_RESISTANCE_RANGE[1],
+                     help="highest resistance [ohm]")  # fmt: skip
     opt.add_argument("--tol", type=_positive, default=0.01, help="relative tolerance on R [-]")
     opt.add_argument("--plot", type=Path, default=None, help="PNG of the search history")
 
@@ -118,7 +124,37 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--irregular-duration", type=_positive, default=1200.0,
                      help="irregular-wave run [s]")  # fmt: skip
     rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    _add_bem_parser(sub)
     return parser
+
+
+def _add_bem_parser(sub: argparse._SubParsersAction) -> None:
+    from .physics.bem import RESOLUTIONS
+    from .physics.constants import RHO, G
+
+    bem = sub.add_parser(
+        "bem",
+        help="heave hydrodynamics of a floating vertical cylinder (Capytaine BEM, 'bem' extra)",
+        description="Compute the heave added mass, radiation damping and excitation of a "
+        "floating vertical cylinder with Capytaine and write them as netCDF (needs the "
+        "'bem' extra: pip install wec-gym[bem]).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    bem.add_argument("--output", required=True, type=Path, help="output netCDF file")
+    bem.add_argument("--diameter", type=float, default=4.0, help="diameter [m]")
+    bem.add_argument("--draft", type=float, default=0.5, help="draft [m]")
+    bem.add_argument("--depth", type=float, default=20.0,
+                     help="water depth [m] ('inf' for deep water)")  # fmt: skip
+    bem.add_argument("--rho", type=float, default=RHO, help="water density [kg/m^3]")
+    bem.add_argument("--g", type=float, default=G, help="gravity [m/s^2]")
+    bem.add_argument("--resolution", default="fine", choices=sorted(RESOLUTIONS),
+                     help="mesh preset")  # fmt: skip
+    bem.add_argument("--omega-min", type=_positive, default=0.05, help="first frequency [rad/s]")
+    bem.add_argument("--omega-max", type=_positive, default=8.0, help="last frequency [rad/s]")
+    bem.add_argument("--omega-step", type=_positive, default=0.05, help="frequency step [rad/s]")
+    bem.add_argument("--no-convergence", action="store_true",
+                     help="skip the mesh-convergence table (only made for 'fine')")  # fmt: skip
+    bem.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def _add_sea_state_arguments(parser: argparse.ArgumentParser) -> None:
@@ -261,6 +297,41 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bem(args: argparse.Namespace) -> int:
+    from .physics.bem import INSTALL_HINT, compute_cylinder_hydrodynamics
+    from .physics.hydro import write_hydro_netcdf
+
+    if args.omega_max < args.omega_min:
+        raise ValueError(
+            f"omega_max must be >= omega_min = {args.omega_min:g} rad/s; got {args.omega_max:g}"
+        )
+    n = round((args.omega_max - args.omega_min) / args.omega_step) + 1
+    omega = np.round(args.omega_min + args.omega_step * np.arange(n), 10)
+    try:
+        ds = compute_cylinder_hydrodynamics(
+            diameter=args.diameter,
+            draft=args.draft,
+            water_depth=args.depth,
+            omega=omega,
+            rho=args.rho,
+            g=args.g,
+            resolution=args.resolution,
+            progress=not args.no_progress,
+            convergence=(args.resolution == "fine" and not args.no_convergence),
+        )
+    except ImportError as error:
+        hint = "" if INSTALL_HINT in str(error) else f"; {INSTALL_HINT}"
+        print(f"wec-gym: error: {error}{hint}", file=sys.stderr)
+        return 2
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    write_hydro_netcdf(ds, args.output)
+    print(f"wrote {args.output}: {ds.sizes['omega']} frequencies, "
+          f"A_inf = {float(ds['added_mass_inf']):.1f} kg")  # fmt: skip
+    print(ds.attrs["haskind_check"])
+    print(ds.attrs["mesh_convergence"])
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wec-gym`` console script."""
     args = build_parser().parse_args(argv)
@@ -271,6 +342,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _optimize(args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "bem":
+            return _bem(args)
         if args.command == "reproduce":
             from .reproduction import reproduce_seed_study
 

@@ -23,9 +23,9 @@ import xarray as xr
 from tqdm.auto import tqdm
 
 from .physics.config import GeneratorPTO, WECConfig
-from .physics.hydro import wavenumber
+from .physics.constants import DEFAULT_RESISTANCE_RANGE
 from .physics.simulator import simulate
-from .physics.waves import IrregularWave, RealisedWave, Wave
+from .physics.waves import IrregularWave, RealisedWave, Wave, wave_power
 
 __all__ = [
     "LoadOptimum",
@@ -177,7 +177,7 @@ def optimize_load(
     config: WECConfig,
     wave: Wave,
     duration: float,
-    bounds: tuple[float, float] = (0.5, 50.0),
+    bounds: tuple[float, float] = DEFAULT_RESISTANCE_RANGE,
     tol: float = 0.01,
     seeds: Sequence[int] | None = None,
     t_start: float | None = None,
@@ -198,7 +198,8 @@ def optimize_load(
     duration : float
         Simulated time per evaluation [s].
     bounds : (float, float)
-        Resistance interval ``(R_min, R_max)`` [ohm].
+        Resistance interval ``(R_min, R_max)`` [ohm]; default
+        :data:`~wec_gym.physics.constants.DEFAULT_RESISTANCE_RANGE`.
     tol : float
         Relative tolerance on R: the final bracket spans a factor ``1 + tol`` [-].
     seeds : sequence of int, optional
@@ -269,16 +270,32 @@ def _realisations(wave: Wave, seeds: Sequence[int] | None) -> list[Wave]:
 
 
 def plot_history(optimum: LoadOptimum, path: str | Path, title: str = "") -> Path:
-    """Power and resistance per evaluation, as the seed study's Fig. 11; saved as PNG."""
-    import matplotlib
+    """Power and resistance per evaluation, as the seed study's Fig. 11; saved as PNG.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Drawn on its own :class:`matplotlib.figure.Figure`: the user's matplotlib backend
+    and pyplot state are left alone.
+
+    Parameters
+    ----------
+    optimum : LoadOptimum
+        A finished search.
+    path : str or Path
+        Output PNG file.
+    title : str
+        Figure title; default the optimum.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.figure import Figure
 
     r = np.array([h[0] for h in optimum.history])
     p = np.array([h[1] for h in optimum.history])
     it = np.arange(1, r.size + 1)
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True, constrained_layout=True)
+    fig = Figure(figsize=(7, 5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
     axes[0].plot(it, p / 1e3, "o-")
     axes[0].axhline(optimum.power / 1e3, color="k", ls="--", lw=1)
     axes[0].set_ylabel("mean load power [kW]")
@@ -289,30 +306,7 @@ def plot_history(optimum: LoadOptimum, path: str | Path, title: str = "") -> Pat
     axes[0].set_title(title or f"R_opt = {optimum.R:.3g} Ω, P = {optimum.power / 1e3:.3g} kW")
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
-
-
-def wave_power(
-    wave: IrregularWave, water_depth: float, rho: float = 1025.0, g: float = 9.81
-) -> float:
-    """Incident wave power per metre of crest, ``J = rho g int S(omega) c_g(omega) d omega`` [W/m].
-
-    Parameters
-    ----------
-    wave : IrregularWave
-        The sea state.
-    water_depth : float
-        Water depth [m].
-    rho, g : float
-        Water density [kg/m^3] and gravity [m/s^2].
-    """
-    omega = np.linspace(*wave.band, 2000)
-    k = wavenumber(omega, water_depth, g)
-    kh = k * water_depth
-    shallow_factor = np.where(kh < 50.0, 2.0 * kh / np.sinh(np.minimum(2.0 * kh, 100.0)), 0.0)
-    c_g = 0.5 * omega / k * (1.0 + shallow_factor)
-    return float(rho * g * np.trapezoid(wave.spectral_density(omega) * c_g, omega))
 
 
 # ---------------------------------------------------------------------- sweeps
@@ -362,7 +356,7 @@ def sweep_sea_states(
     spectrum: str = "pierson-moskowitz",
     seeds: Sequence[int] = (0,),
     duration: float = 600.0,
-    bounds: tuple[float, float] = (0.5, 50.0),
+    bounds: tuple[float, float] = DEFAULT_RESISTANCE_RANGE,
     tol: float = 0.02,
     output: str | Path | None = None,
     workers: int | None = None,
@@ -387,7 +381,8 @@ def sweep_sea_states(
     duration : float
         Simulated time per evaluation [s].
     bounds : (float, float)
-        Resistance interval [ohm].
+        Resistance interval ``(R_min, R_max)`` [ohm]; default
+        :data:`~wec_gym.physics.constants.DEFAULT_RESISTANCE_RANGE`.
     tol : float
         Relative tolerance on R [-].
     output : str or Path, optional
@@ -454,13 +449,27 @@ def sweep_sea_states(
 
 
 def plot_sweep(ds: xr.Dataset, path: str | Path) -> Path:
-    """Heat maps of R_opt and P_opt over (Hs, Tp); saved as PNG."""
-    import matplotlib
+    """Heat maps of R_opt, P_opt and the efficiency over (Hs, Tp); saved as PNG.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Drawn on its own :class:`matplotlib.figure.Figure`: the user's matplotlib backend
+    and pyplot state are left alone.
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result of :func:`sweep_sea_states`.
+    path : str or Path
+        Output PNG file.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(13, 4), layout="constrained")
+    axes = fig.subplots(1, 3)
     for ax, name, scale, label, cmap in [
         (axes[0], "R_opt", 1.0, "R_opt [Ω]", "viridis"),
         (axes[1], "P_opt", 1e-3, "P_opt [kW]", "magma"),
@@ -484,5 +493,4 @@ def plot_sweep(ds: xr.Dataset, path: str | Path) -> Path:
     fig.suptitle(f"Optimal constant load per sea state ({ds.attrs.get('spectrum', '')})")
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

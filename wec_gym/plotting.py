@@ -1,4 +1,9 @@
-"""Figures of simulation results (matplotlib, Agg backend: no screen needed)."""
+"""Figures of simulation results.
+
+Each figure is a :class:`matplotlib.figure.Figure` of its own, saved with the Agg
+renderer: no screen is needed, and neither the user's backend nor pyplot's state is
+touched.
+"""
 
 from __future__ import annotations
 
@@ -30,15 +35,13 @@ def plot_time_series(result: SimulationResult, path: str | Path, title: str = ""
     Path
         The written file.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     t = result.time
     electrical = bool(np.any(result.dc_voltage != 0.0) or np.any(result.load_power != 0.0))
     n = 5 if electrical else 4
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2 * n), sharex=True, constrained_layout=True)
+    fig = Figure(figsize=(9, 2 * n), layout="constrained")
+    axes = fig.subplots(n, 1, sharex=True)
     axes[0].plot(t, result.eta, color="tab:blue", lw=0.8)
     axes[0].set_ylabel("elevation η [m]")
     axes[1].plot(t, result.position, color="tab:green", lw=0.8)
@@ -59,5 +62,4 @@ def plot_time_series(result: SimulationResult, path: str | Path, title: str = ""
         fig.suptitle(title)
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

@@ -11,15 +11,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from tqdm.auto import tqdm
 
 from .physics.circuit import ResistiveLoad, dc_load
 from .physics.config import WECConfig
+from .physics.constants import DEFAULT_RESISTANCE_RANGE
 from .physics.frequency_domain import heave_response, optimal_passive_damping
 from .physics.simulator import simulate
 from .physics.waves import IrregularWave, RegularWave
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["SEED_TABLE_1", "reproduce_seed_study"]
 
@@ -52,13 +57,11 @@ class _Row:
     load_power_double_amplitude: float
 
 
-def _pyplot():
-    import matplotlib
+def _figure(width: float, height: float) -> Figure:
+    """A figure of its own (Agg renderer on saving); the user's backend is left alone."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return Figure(figsize=(width, height), layout="constrained")
 
 
 def reproduce_seed_study(
@@ -88,7 +91,6 @@ def reproduce_seed_study(
     out = Path(output_dir)
     figures = out / "figures"
     figures.mkdir(parents=True, exist_ok=True)
-    plt = _pyplot()
     paper = WECConfig.paper()
     hydro, buoy = paper.hydro, paper.buoy
     wave = RegularWave(amplitude=0.4, omega=0.8)
@@ -96,7 +98,7 @@ def reproduce_seed_study(
     t_avg = duration / 3
 
     rows: list[_Row] = []
-    sweep_r = np.geomspace(0.5, 50.0, 15)
+    sweep_r = np.geomspace(*DEFAULT_RESISTANCE_RANGE, 15)
     sweep_power = []
     n_runs = len(SEED_TABLE_1) + len(sweep_r) + 1
     with tqdm(total=n_runs, disable=not progress, desc="seed cases", unit="run") as bar:
@@ -150,7 +152,8 @@ def reproduce_seed_study(
     peak_to_mean_window = float(np.max(irr.load_power[window]) / p_load)
 
     # ---- figures
-    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    fig = _figure(8, 4)
+    ax = fig.subplots()
     labels = [f"{r.load} R={r.R:g}" + (f" E={r.E:g}" if r.E else "") for r in rows]
     pos = np.arange(len(rows))
     ax.bar(pos - 0.2, [r.seed_power / 1e3 for r in rows], 0.4, label="seed study")
@@ -167,9 +170,9 @@ def reproduce_seed_study(
     ax.set_title("Regular wave H = 0.8 m, ω = 0.8 rad/s (seed Table 1)")
     ax.legend()
     fig.savefig(figures / "seed_table1.png", dpi=110)
-    plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+    fig = _figure(7, 4)
+    ax = fig.subplots()
     ax.semilogx(sweep_r, [p[0] / 1e3 for p in sweep_power], "o-", label="wec-gym load power")
     ax.semilogx(
         sweep_r, [p[1] / 1e3 for p in sweep_power], "s--", label="wec-gym mechanical power"
@@ -188,9 +191,9 @@ def reproduce_seed_study(
     ax.set_title("Load A in the regular wave")
     ax.legend()
     fig.savefig(figures / "seed_load_sweep.png", dpi=110)
-    plt.close(fig)
 
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True, constrained_layout=True)
+    fig = _figure(9, 5)
+    axes = fig.subplots(2, 1, sharex=True)
     axes[0].plot(irr.time[window], irr.eta[window], lw=0.7)
     axes[0].set_ylabel("elevation η [m]")
     axes[1].plot(irr.time[window], irr.velocity[window], lw=0.7, color="tab:orange")
@@ -198,9 +201,9 @@ def reproduce_seed_study(
     axes[1].set_xlabel("time [s]")
     fig.suptitle("Irregular wave: PM, Hs = 0.8 m, ωp = 0.8 rad/s, Load A 3 Ω")
     fig.savefig(figures / "seed_irregular_motion.png", dpi=110)
-    plt.close(fig)
 
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), constrained_layout=True)
+    fig = _figure(9, 5.5)
+    axes = fig.subplots(2, 1)
     axes[0].plot(irr.time[window], irr.load_power[window] / 1e3, lw=0.6)
     axes[0].axhline(p_load / 1e3, color="k", ls="--", label=f"mean {p_load / 1e3:.2f} kW")
     axes[0].set_ylabel("load power [kW]")
@@ -213,7 +216,6 @@ def reproduce_seed_study(
     axes[1].set_xlabel("time [s]")
     axes[1].legend(loc="upper right")
     fig.savefig(figures / "seed_irregular_power.png", dpi=110)
-    plt.close(fig)
 
     # ---- page
     lines = [
@@ -252,7 +254,7 @@ def reproduce_seed_study(
         "What agrees: the ordering. Load power falls with R from 2 to 20 Ω, the capacitor",
         "of Load B changes little, and the source of Load C cuts the power, more so at",
         "200 V, since the bridge conducts only while the line-to-line EMF exceeds E.",
-        f"Over R = 0.5-50 Ω our best Load A gives {sweep_power[best][0] / 1e3:.2f} kW at",
+        f"Over R = {sweep_r[0]:g}-{sweep_r[-1]:g} Ω our best Load A gives {sweep_power[best][0] / 1e3:.2f} kW at",
         f"R ≈ {sweep_r[best]:.2g} Ω.",
         "",
         "What differs: the level. The seed's powers are several times ours, and the",

@@ -126,7 +126,11 @@ class EnvConfig:
                 f"got {self.resistance_range!r}"
             )
         set_(self, "resistance_range", (r_min, r_max))
-        set_(self, "reward_scale", _number("reward_scale", self.reward_scale, 0.0, 1e6, low_open=True))
+        set_(
+            self,
+            "reward_scale",
+            _number("reward_scale", self.reward_scale, 0.0, 1e6, low_open=True),
+        )
         layout = ObservationLayout(self.observations, self.history)
         set_(self, "observations", layout.names)
         set_(self, "history", int(layout.history))
@@ -178,7 +182,9 @@ class EnvConfig:
     def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
         """Rebuild from :meth:`to_dict`'s output."""
         if not isinstance(data, dict):
-            raise TypeError(f"data must be a dict from EnvConfig.to_dict; got {type(data).__name__}")
+            raise TypeError(
+                f"data must be a dict from EnvConfig.to_dict; got {type(data).__name__}"
+            )
         data = {"type": cls.__name__, **data}
         out = from_dict(data, (cls, SeaState, SeaStateDistribution), "env_config")
         assert isinstance(out, cls)

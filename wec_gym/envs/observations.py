@@ -45,9 +45,7 @@ OBSERVABLES: dict[str, Observable] = {
     "velocity": Observable("buoy heave velocity", 1.0, "m/s", -20.0, 20.0, "velocity"),
     "dc_voltage": Observable("DC-side voltage", 100.0, "V", 0.0, 100.0, "dc_voltage"),
     "position": Observable("buoy heave position", 1.0, "m", -20.0, 20.0, "position"),
-    "resistance": Observable(
-        "load resistance in action units", 1.0, "-", -1.0, 1.0, "resistance"
-    ),
+    "resistance": Observable("load resistance in action units", 1.0, "-", -1.0, 1.0, "resistance"),
     "dc_current": Observable("rectifier output current", 50.0, "A", 0.0, 100.0, "dc_current"),
 }
 DEFAULT_OBSERVATIONS = ("eta", "velocity", "dc_voltage")

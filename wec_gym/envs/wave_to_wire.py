@@ -144,7 +144,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     (``"load_energy"``, ``"pto_work"``, ``"excitation_work"``, ``"radiated_energy"``,
     ``"stator_copper_loss"``, ``"cable_copper_loss"``, ``"diode_loss"``, ``"emf_work"``,
     ``"extra_work"``), ``"mean_load_power"`` and ``"mean_mechanical_power"`` in W,
-    ``"resistance"`` in ohm, ``"time"`` in s and ``"sea_state"`` (the episode's
+    ``"resistance"`` in ohm, ``"position"`` (heave at the interval's end) in m,
+    ``"dc_voltage"`` (at the interval's end) in V, ``"time"`` in s and ``"sea_state"`` (the episode's
     :class:`SeaState`; ``reset`` returns ``"sea_state"`` and ``"time"`` too).
 
     ## Starting state
@@ -348,8 +349,10 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         info["resistance"] = resistance
         info["time"] = sim.time
         info["sea_state"] = self.current_sea_state
+        series = interval.series
+        info["position"] = float(series[POSITION])
+        info["dc_voltage"] = float(series[DC_VOLTAGE])
         if self.render_mode is not None:
-            series = interval.series
             self._frames.append(
                 (sim.time, interval.eta, series[POSITION], series[DC_VOLTAGE], resistance,
                  info["mean_load_power"])

@@ -14,10 +14,17 @@ from .config import (
 )
 from .frequency_domain import HeaveResponse, heave_response, optimal_passive_damping
 from .generator import LinearGenerator, SeaCable
-from .hydro import HydroData, wavenumber
+from .hydro import HydroData
 from .radiation import RadiationStateSpace, fit_radiation_state_space, impulse_response
 from .simulator import PrescribedMotion, SimulationResult, Simulator, simulate
-from .waves import IrregularWave, RealisedWave, RegularWave, Wave, WaveComponents
+from .waves import (
+    IrregularWave,
+    RealisedWave,
+    RegularWave,
+    Wave,
+    WaveComponents,
+    wavenumber,
+)
 
 __all__ = [
     "ACResistiveLoad",

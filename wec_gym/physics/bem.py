@@ -3,7 +3,9 @@
 The buoy of the point absorber is a floating vertical circular cylinder of diameter ``D``
 and draft ``T`` in water of depth ``h``. This module computes its heave added mass,
 radiation damping and excitation force over a frequency grid, the infinite-frequency
-added mass and the hydrostatic coefficients, and reads / writes them as netCDF.
+added mass and the hydrostatic coefficients, as a dataset in the layout of
+:mod:`wec_gym.physics.hydro` (which reads and writes it as netCDF). The command
+``wec-gym bem`` runs it and writes the file.
 
 Capytaine is an optional dependency (the ``bem`` extra); it is imported lazily so that
 ``import wec_gym.physics.bem`` works without it (reading a dataset does not need it).
@@ -21,32 +23,31 @@ Conventions
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import math
 import sys
 import warnings
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
-from .hydro import wavenumber
+from .constants import RHO, G
+from .hydro import HydroData, hydro_dataset
+from .waves import group_velocity, wavenumber
 
 __all__ = [
     "CONVERGENCE_OMEGA",
     "DEFAULT_OMEGA",
+    "INSTALL_HINT",
     "RESOLUTIONS",
     "compute_cylinder_hydrodynamics",
+    "cylinder_hydro_data",
     "cylinder_profile",
     "haskind_damping",
-    "main",
     "mesh_convergence_study",
-    "read_hydro_netcdf",
-    "write_hydro_netcdf",
 ]
 
 #: Default frequency grid [rad/s]: 0.05 to 8.0 rad/s in steps of 0.05 rad/s.
@@ -99,7 +100,8 @@ _MESH_KEYS = (
     "grading_side",
     "waterline",
 )
-_INSTALL_HINT = "install the 'bem' extra: pip install wec-gym[bem]"
+#: What to install for the BEM computations.
+INSTALL_HINT = "install the 'bem' extra: pip install wec-gym[bem]"
 
 
 def _import_capytaine() -> Any:
@@ -107,7 +109,7 @@ def _import_capytaine() -> Any:
     try:
         import capytaine as cpt
     except ImportError as err:
-        raise ImportError(f"capytaine is needed for BEM computations; {_INSTALL_HINT}") from err
+        raise ImportError(f"capytaine is needed for BEM computations; {INSTALL_HINT}") from err
     cpt.set_logging("ERROR")
     return cpt
 
@@ -386,36 +388,35 @@ def _solve_resolution(
 
 
 # --------------------------------------------------------------------------------------
-# Wave kinematics and Haskind relation
+# Haskind relation
 # --------------------------------------------------------------------------------------
 
 
-def haskind_damping(ds: xr.Dataset) -> xr.DataArray:
+def haskind_damping(ds: xr.Dataset | HydroData) -> xr.DataArray:
     """Heave radiation damping predicted from the excitation force (Haskind relation).
 
     For a heaving axisymmetric body in water of depth ``h``,
-    ``B = k |Fe|^2 / (4 rho g c_g)`` with the group velocity
-    ``c_g = (omega / k) / 2 * (1 + 2 k h / sinh(2 k h))``. In deep water this reduces to
+    ``B = k |Fe|^2 / (4 rho g c_g)`` with the wavenumber ``k`` and group velocity ``c_g``
+    of :mod:`wec_gym.physics.waves`. In deep water this reduces to
     ``B = omega^3 |Fe|^2 / (2 rho g^3)``.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        Hydrodynamic dataset as returned by :func:`compute_cylinder_hydrodynamics`.
+    ds : xarray.Dataset or HydroData
+        Hydrodynamic data with the attributes ``rho`` [kg/m^3], ``g`` [m/s^2] and
+        ``water_depth`` [m], e.g. from :func:`compute_cylinder_hydrodynamics`.
 
     Returns
     -------
     xarray.DataArray
         Radiation damping [N s/m] along ``omega``.
     """
+    if isinstance(ds, HydroData):
+        ds = ds.to_xarray()
     rho, g, h = float(ds.attrs["rho"]), float(ds.attrs["g"]), float(ds.attrs["water_depth"])
     omega = ds["omega"].values
     k = wavenumber(omega, h, g)
-    if np.isinf(h):
-        cg = g / (2.0 * omega)
-    else:
-        kh2 = np.minimum(2.0 * k * h, 700.0)
-        cg = omega / k / 2.0 * (1.0 + kh2 / np.sinh(kh2))
+    cg = group_velocity(omega, h, g)
     fe = np.abs(ds["excitation"].values)
     return xr.DataArray(
         k * fe**2 / (4.0 * rho * g * cg),
@@ -435,8 +436,8 @@ def mesh_convergence_study(
     draft: float = 0.5,
     water_depth: float = 20.0,
     omega: ArrayLike = CONVERGENCE_OMEGA,
-    rho: float = 1025.0,
-    g: float = 9.81,
+    rho: float = RHO,
+    g: float = G,
     resolutions: Sequence[str] = ("coarse", "medium", "fine"),
     known: Mapping[str, tuple[dict[str, np.ndarray], float, int]] | None = None,
     progress: bool = False,
@@ -513,8 +514,8 @@ def compute_cylinder_hydrodynamics(
     draft: float = 0.5,
     water_depth: float = 20.0,
     omega: ArrayLike | None = None,
-    rho: float = 1025.0,
-    g: float = 9.81,
+    rho: float = RHO,
+    g: float = G,
     resolution: str | Mapping[str, float] = "fine",
     progress: bool = True,
     *,
@@ -550,7 +551,10 @@ def compute_cylinder_hydrodynamics(
     Returns
     -------
     xarray.Dataset
-        Coordinate ``omega`` [rad/s]; variables ``added_mass`` [kg],
+        In the layout of :func:`wec_gym.physics.hydro.hydro_dataset` (written to a file
+        with :func:`wec_gym.physics.hydro.write_hydro_netcdf`, turned into
+        :class:`HydroData` with :meth:`HydroData.from_xarray` or by
+        :func:`cylinder_hydro_data`). Coordinate ``omega`` [rad/s]; variables ``added_mass`` [kg],
         ``radiation_damping`` [N s/m], ``excitation`` [N/m] (complex, per metre of incident
         wave amplitude, convention ``exp(+i omega t)``, phase relative to the incident
         wave at the body axis), scalars ``added_mass_inf`` [kg],
@@ -601,56 +605,14 @@ def compute_cylinder_hydrodynamics(
     else:
         table = "not computed (needs resolution='fine' and convergence=True)"
 
-    ds = xr.Dataset(
-        data_vars={
-            "added_mass": (
-                "omega",
-                sol["A"][sel],
-                {"units": "kg", "long_name": "heave added mass"},
-            ),
-            "radiation_damping": (
-                "omega",
-                sol["B"][sel],
-                {"units": "N s/m", "long_name": "heave radiation damping"},
-            ),
-            "excitation": (
-                "omega",
-                excitation.astype(np.complex128),
-                {
-                    "units": "N/m",
-                    "long_name": "heave excitation force per unit incident wave amplitude",
-                    "description": "Froude-Krylov + diffraction, wave heading 0, phase relative "
-                    "to the incident wave elevation at the body axis, "
-                    "convention exp(+i omega t)",
-                },
-            ),
-            "added_mass_inf": (
-                (),
-                a_inf,
-                {
-                    "units": "kg",
-                    "long_name": "heave added mass at infinite frequency",
-                    "description": "computed in deep water (omega = inf, water_depth = inf)",
-                },
-            ),
-            "hydrostatic_stiffness": (
-                (),
-                k_h,
-                {
-                    "units": "N/m",
-                    "long_name": "heave hydrostatic stiffness rho g pi D^2 / 4",
-                },
-            ),
-            "displaced_mass": (
-                (),
-                displaced_mass,
-                {
-                    "units": "kg",
-                    "long_name": "displaced mass rho pi D^2 / 4 draft",
-                },
-            ),
-        },
-        coords={"omega": ("omega", om, {"units": "rad/s", "long_name": "angular frequency"})},
+    ds = hydro_dataset(
+        omega=om,
+        added_mass=sol["A"][sel],
+        radiation_damping=sol["B"][sel],
+        excitation=excitation,
+        added_mass_inf=a_inf,
+        hydrostatic_stiffness=k_h,
+        displaced_mass=displaced_mass,
         attrs={
             "title": "heave hydrodynamics of a floating vertical cylinder",
             "rho": rho,
@@ -661,6 +623,8 @@ def compute_cylinder_hydrodynamics(
             "time_convention": "exp(+i omega t)",
             "capytaine_version": str(cpt.__version__),
             "mesh": _mesh_description(body, diameter, draft, res),
+            "added_mass_inf_method": "computed in deep water (omega = inf, water_depth = inf), "
+            "hull without the lid",
             "created": datetime.date.today().isoformat(),
             "mesh_convergence": table,
         },
@@ -693,108 +657,37 @@ def _haskind_summary(ds: xr.Dataset) -> str:
     return f"max |B_Haskind / B - 1| with B_Haskind = k |X|^2 / (4 rho g c_g): {text}"
 
 
-# --------------------------------------------------------------------------------------
-# netCDF I/O
-# --------------------------------------------------------------------------------------
+def cylinder_hydro_data(
+    diameter: float = 4.0, draft: float = 0.5, water_depth: float = 20.0, **options: Any
+) -> HydroData:
+    """Heave coefficients of a floating vertical cylinder as :class:`HydroData`.
 
-
-def write_hydro_netcdf(ds: xr.Dataset, path: str | Path) -> None:
-    """Write a hydrodynamic dataset as netCDF3 (scipy backend).
-
-    The complex ``excitation`` is stored as float64 with dims ``("omega", "complex")``,
-    the coordinate ``complex`` being ``["re", "im"]``.
+    :func:`compute_cylinder_hydrodynamics` followed by :meth:`HydroData.from_xarray`;
+    needs the ``bem`` extra and at least 4 frequencies.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        Dataset as returned by :func:`compute_cylinder_hydrodynamics`.
-    path : str or pathlib.Path
-        Output file.
-    """
-    exc = ds["excitation"]
-    split = xr.concat([exc.real, exc.imag], dim="complex").transpose("omega", "complex")
-    split = split.assign_coords(complex=["re", "im"]).astype(np.float64)
-    split.attrs = dict(exc.attrs)
-    out = ds.assign(excitation=split)
-    out.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
-
-
-def read_hydro_netcdf(path: str | Path) -> xr.Dataset:
-    """Read a file written by :func:`write_hydro_netcdf`; ``excitation`` becomes complex.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        Input file.
+    diameter : float
+        Cylinder diameter [m].
+    draft : float
+        Draft [m].
+    water_depth : float
+        Water depth [m].
+    **options
+        ``omega`` [rad/s], ``rho`` [kg/m^3], ``g`` [m/s^2], ``resolution``, ``progress``,
+        ``convergence``: see :func:`compute_cylinder_hydrodynamics`.
 
     Returns
     -------
-    xarray.Dataset
-        The dataset, loaded in memory.
+    HydroData
     """
-    with xr.open_dataset(path, engine="scipy") as f:
-        ds = f.load()
-    exc = ds["excitation"]
-    value = exc.sel(complex="re") + 1j * exc.sel(complex="im")
-    value.attrs = dict(exc.attrs)
-    return ds.drop_vars("excitation").drop_dims("complex").assign(excitation=value)
-
-
-# --------------------------------------------------------------------------------------
-# Command line
-# --------------------------------------------------------------------------------------
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Command line: compute the dataset of a cylinder and write it as netCDF."""
-    parser = argparse.ArgumentParser(
-        prog="python -m wec_gym.physics.bem",
-        description="Heave hydrodynamics of a floating vertical cylinder (Capytaine BEM).",
-    )
-    parser.add_argument("--output", required=True, type=Path, help="output netCDF file")
-    parser.add_argument("--diameter", type=float, default=4.0, help="diameter [m]")
-    parser.add_argument("--draft", type=float, default=0.5, help="draft [m]")
-    parser.add_argument(
-        "--depth", type=float, default=20.0, help="water depth [m] ('inf' for deep water)"
-    )
-    parser.add_argument("--rho", type=float, default=1025.0, help="water density [kg/m^3]")
-    parser.add_argument("--g", type=float, default=9.81, help="gravity [m/s^2]")
-    parser.add_argument(
-        "--resolution", default="fine", choices=sorted(RESOLUTIONS), help="mesh preset"
-    )
-    parser.add_argument("--omega-min", type=float, default=0.05, help="first frequency [rad/s]")
-    parser.add_argument("--omega-max", type=float, default=8.0, help="last frequency [rad/s]")
-    parser.add_argument("--omega-step", type=float, default=0.05, help="frequency step [rad/s]")
-    parser.add_argument(
-        "--no-convergence",
-        action="store_true",
-        help="skip the mesh-convergence table (only made for 'fine')",
-    )
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    args = parser.parse_args(argv)
-
-    n = round((args.omega_max - args.omega_min) / args.omega_step) + 1
-    omega = np.round(args.omega_min + args.omega_step * np.arange(n), 10)
     ds = compute_cylinder_hydrodynamics(
-        diameter=args.diameter,
-        draft=args.draft,
-        water_depth=args.depth,
-        omega=omega,
-        rho=args.rho,
-        g=args.g,
-        resolution=args.resolution,
-        progress=not args.no_progress,
-        convergence=(args.resolution == "fine" and not args.no_convergence),
+        diameter=diameter, draft=draft, water_depth=water_depth, **options
     )
-    write_hydro_netcdf(ds, args.output)
-    print(
-        f"wrote {args.output}: {ds.sizes['omega']} frequencies, "
-        f"A_inf = {float(ds['added_mass_inf']):.1f} kg"
-    )
-    print(ds.attrs["haskind_check"])
-    print(ds.attrs["mesh_convergence"])
-    return 0
+    return HydroData.from_xarray(ds)
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+if __name__ == "__main__":  # ``python -m wec_gym.physics.bem`` is ``wec-gym bem``
+    from wec_gym.cli import main
+
+    sys.exit(main(["bem", *sys.argv[1:]]))

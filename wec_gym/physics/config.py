@@ -12,6 +12,7 @@ import numpy as np
 
 from .checks import require_in_range as _require
 from .circuit import ACResistiveLoad, BatteryLoad, DiodeBridge, RCLoad, ResistiveLoad
+from .constants import RHO, G
 from .generator import LinearGenerator, SeaCable
 from .hydro import HydroData
 
@@ -52,8 +53,8 @@ class BuoyConfig:
     height: float = 1.0
     draft: float = 0.5
     water_depth: float = 20.0
-    rho: float = 1025.0
-    g: float = 9.81
+    rho: float = RHO
+    g: float = G
     mass: float | None = None
 
     def __post_init__(self) -> None:
@@ -242,7 +243,8 @@ class WECConfig:
             if stored is not None and not np.isclose(float(stored), expected, rtol=1e-9):
                 raise ValueError(
                     f"hydro was computed for {name} = {float(stored):g}, but buoy.{name} = "
-                    f"{expected:g}; compute matching data with HydroData.cylinder(...)"
+                    f"{expected:g}; compute matching data with "
+                    "wec_gym.physics.bem.cylinder_hydro_data(...)"
                 )
 
     @classmethod

@@ -12,74 +12,268 @@ Conventions, written down once for the whole package:
   the time domain (Cummins) ``-A_inf z'' - int_0^t K(t - tau) z'(tau) d tau`` with the
   impulse response ``K(t) = 2/pi int_0^inf B(omega) cos(omega t) d omega``.
 - Heave ``z`` is positive upwards, from the equilibrium draft.
+
+Datasets have one layout, in memory (:func:`hydro_dataset`, :meth:`HydroData.to_xarray`)
+and on disk (:func:`write_hydro_netcdf`, :func:`read_hydro_netcdf`): coordinate
+``omega`` [rad/s]; variables ``added_mass`` [kg], ``radiation_damping`` [N s/m] and
+``excitation`` [N/m] along ``omega``; scalars ``added_mass_inf`` [kg],
+``hydrostatic_stiffness`` [N/m] and ``displaced_mass`` [kg]; every variable carries
+``units`` and ``long_name``; provenance (``rho``, ``g``, ``water_depth``, ``diameter``,
+``draft``, solver, mesh, ...) in the dataset attributes. In memory ``excitation`` is
+complex; a file is netCDF3 (64-bit offsets, written with scipy), which has no complex
+type, so there ``excitation`` is float64 with dims ``("omega", "complex")`` and the
+coordinate ``complex = ["re", "im"]``.
+
+The state-space radiation model (:attr:`HydroData.radiation_state_space`) is fitted by
+:mod:`wec_gym.physics.radiation`, which builds on this module and installs its fit here
+with :func:`register_radiation_fit`; this module imports neither it nor
+:mod:`wec_gym.physics.bem`.
 """
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
-if TYPE_CHECKING:
-    from .radiation import RadiationStateSpace
-
-__all__ = ["DEFAULT_DATASET", "HydroData", "wavenumber"]
+__all__ = [
+    "DEFAULT_DATASET",
+    "HydroData",
+    "hydro_dataset",
+    "read_hydro_netcdf",
+    "register_radiation_fit",
+    "write_hydro_netcdf",
+]
 
 FloatArray = NDArray[np.float64]
 
 #: File name of the shipped dataset for the seed study's buoy (D 4 m, draft 0.5 m, h 20 m).
 DEFAULT_DATASET = "cylinder_d4m_draft0.5m_depth20m.nc"
 
-_UNITS = {
-    "omega": ("rad/s", "angular frequency"),
-    "added_mass": ("kg", "heave added mass"),
-    "radiation_damping": ("N s/m", "heave radiation damping"),
-    "excitation": ("N/m", "heave excitation force per metre of wave amplitude"),
-    "added_mass_inf": ("kg", "heave added mass at infinite frequency"),
-    "hydrostatic_stiffness": ("N/m", "heave hydrostatic stiffness"),
-    "displaced_mass": ("kg", "displaced water mass"),
+#: Variables of a hydrodynamic dataset: name -> attributes (``units``, ``long_name``, ...).
+_VARIABLES: dict[str, dict[str, str]] = {
+    "omega": {"units": "rad/s", "long_name": "angular frequency"},
+    "added_mass": {"units": "kg", "long_name": "heave added mass"},
+    "radiation_damping": {"units": "N s/m", "long_name": "heave radiation damping"},
+    "excitation": {
+        "units": "N/m",
+        "long_name": "heave excitation force per unit incident wave amplitude",
+        "description": "Froude-Krylov + diffraction, wave heading 0, phase relative to the "
+        "incident wave elevation at the body axis, convention exp(+i omega t)",
+    },
+    "added_mass_inf": {"units": "kg", "long_name": "heave added mass at infinite frequency"},
+    "hydrostatic_stiffness": {
+        "units": "N/m",
+        "long_name": "heave hydrostatic stiffness rho g pi D^2 / 4",
+    },
+    "displaced_mass": {"units": "kg", "long_name": "displaced mass rho pi D^2 / 4 draft"},
 }
+_FREQUENCY_VARIABLES = ("added_mass", "radiation_damping", "excitation")
+_SCALARS = ("added_mass_inf", "hydrostatic_stiffness", "displaced_mass")
+
+#: The fit behind :attr:`HydroData.radiation_state_space`, installed by
+#: :mod:`wec_gym.physics.radiation` (see :func:`register_radiation_fit`).
+_radiation_fit: Callable[[HydroData], Any] | None = None
 
 
-def wavenumber(omega: ArrayLike, water_depth: float, g: float = 9.81) -> np.ndarray:
-    """Wavenumber from the linear dispersion relation ``omega^2 = g k tanh(k h)``.
+def register_radiation_fit(fit: Callable[[HydroData], Any]) -> None:
+    """Install the function that fits :attr:`HydroData.radiation_state_space`.
+
+    :mod:`wec_gym.physics.radiation` installs its ``fit_radiation_state_space`` (with the
+    default tolerance) when it is imported, which ``import wec_gym.physics`` does; the
+    data layer therefore never imports the radiation layer.
+
+    Parameters
+    ----------
+    fit : callable
+        ``fit(hydro) -> RadiationStateSpace``.
+    """
+    if not callable(fit):
+        raise TypeError(f"fit must be callable; got {type(fit).__name__}")
+    global _radiation_fit
+    _radiation_fit = fit
+
+
+def hydro_dataset(
+    omega: ArrayLike,
+    added_mass: ArrayLike,
+    radiation_damping: ArrayLike,
+    excitation: ArrayLike,
+    added_mass_inf: float,
+    hydrostatic_stiffness: float,
+    displaced_mass: float,
+    attrs: Mapping[str, Any] | None = None,
+) -> xr.Dataset:
+    """A hydrodynamic dataset in the package's layout, with units and long names.
+
+    Used by :meth:`HydroData.to_xarray` and by the BEM computation, so that both give
+    the same layout; unlike :class:`HydroData` it accepts any number of frequencies.
 
     Parameters
     ----------
     omega : array_like
-        Angular frequency [rad/s], > 0.
-    water_depth : float
-        Water depth [m], ``np.inf`` for deep water.
-    g : float
-        Gravitational acceleration [m/s^2].
+        Angular frequencies [rad/s], 1-D.
+    added_mass : array_like
+        Heave added mass along ``omega`` [kg].
+    radiation_damping : array_like
+        Heave radiation damping along ``omega`` [N s/m].
+    excitation : array_like of complex
+        Heave excitation force per metre of wave amplitude along ``omega`` [N/m],
+        convention ``exp(+i omega t)``.
+    added_mass_inf : float
+        Infinite-frequency added mass [kg].
+    hydrostatic_stiffness : float
+        Heave hydrostatic stiffness [N/m].
+    displaced_mass : float
+        Displaced water mass [kg].
+    attrs : mapping, optional
+        Dataset attributes (provenance).
 
     Returns
     -------
-    numpy.ndarray
-        Wavenumber [rad/m].
+    xarray.Dataset
+        ``excitation`` complex128, the other arrays float64.
     """
-    om = np.asarray(omega, dtype=float)
-    k_deep = om**2 / g
-    if np.isinf(water_depth):
-        return k_deep
-    # Newton iteration on f(k) = k tanh(kh) - k_deep, started above the root (f convex)
-    k = np.maximum(k_deep, om / np.sqrt(g * water_depth))
-    for _ in range(100):
-        th = np.tanh(k * water_depth)
-        f = k * th - k_deep
-        df = th + k * water_depth * (1.0 - th**2)
-        step = f / df
-        k = k - step
-        if np.all(np.abs(step) <= 1e-14 * k):
-            break
-    return k
+    w = np.asarray(omega, dtype=float)
+    if w.ndim != 1:
+        raise ValueError(f"omega must be a 1-D array of frequencies [rad/s]; got shape {w.shape}")
+    arrays = {
+        "added_mass": np.asarray(added_mass, dtype=float),
+        "radiation_damping": np.asarray(radiation_damping, dtype=float),
+        "excitation": np.asarray(excitation, dtype=np.complex128),
+    }
+    for name, array in arrays.items():
+        if array.shape != w.shape:
+            raise ValueError(f"{name} must have the shape of omega {w.shape}; got {array.shape}")
+    data: dict[str, tuple[Any, ...]] = {name: ("omega", a) for name, a in arrays.items()}
+    for name, value in (
+        ("added_mass_inf", added_mass_inf),
+        ("hydrostatic_stiffness", hydrostatic_stiffness),
+        ("displaced_mass", displaced_mass),
+    ):
+        data[name] = ((), float(value))
+    ds = xr.Dataset(data, coords={"omega": ("omega", w)}, attrs=dict(attrs or {}))
+    for name, variable_attrs in _VARIABLES.items():
+        ds[name].attrs.update(variable_attrs)
+    return ds
+
+
+def _check_attrs(attrs: Mapping[str, Any]) -> None:
+    for key, value in attrs.items():
+        if isinstance(value, bool) or not isinstance(value, (str, int, float, np.number)):
+            raise ValueError(
+                f"attrs[{key!r}] must be a string or a number to be stored in netCDF3; "
+                f"got {type(value).__name__}"
+            )
+
+
+def write_hydro_netcdf(data: HydroData | xr.Dataset, path: str | Path) -> Path:
+    """Write hydrodynamic data as netCDF3: the one file writer of the package.
+
+    The complex ``excitation`` is stored as float64 with dims ``("omega", "complex")``,
+    coordinate ``complex = ["re", "im"]`` (netCDF3 has no complex type). The file is
+    written beside its destination and then renamed, so an interrupted write leaves no
+    truncated file.
+
+    Parameters
+    ----------
+    data : HydroData or xarray.Dataset
+        The coefficients; a dataset must have the layout of :func:`hydro_dataset`.
+    path : str or pathlib.Path
+        Output file.
+
+    Returns
+    -------
+    pathlib.Path
+        The written file.
+    """
+    ds = data.to_xarray() if isinstance(data, HydroData) else data
+    if not isinstance(ds, xr.Dataset):
+        raise TypeError(f"data must be a HydroData or an xarray.Dataset; got {type(ds).__name__}")
+    missing = [name for name in _VARIABLES if name not in ds.variables]
+    if missing:
+        raise ValueError(f"data lacks the variables {missing} of a hydrodynamic dataset")
+    exc = ds["excitation"]
+    if exc.dims != ("omega",):
+        raise ValueError(f"data['excitation'] must have dims ('omega',); got {exc.dims}")
+    _check_attrs(ds.attrs)
+    split = xr.concat([exc.real, exc.imag], dim="complex").transpose("omega", "complex")
+    split = split.assign_coords(complex=["re", "im"]).astype(np.float64)
+    split.attrs = dict(exc.attrs)
+    out = ds.assign(excitation=split)
+    path = Path(path)
+    partial = path.with_name(path.name + ".part")
+    try:
+        out.to_netcdf(partial, engine="scipy", format="NETCDF3_64BIT")
+        os.replace(partial, path)
+    finally:
+        partial.unlink(missing_ok=True)
+    return path
+
+
+def read_hydro_netcdf(path: str | Path) -> xr.Dataset:
+    """Read a file written by :func:`write_hydro_netcdf`: the one file reader of the package.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Input file (netCDF3, layout of :func:`write_hydro_netcdf`).
+
+    Returns
+    -------
+    xarray.Dataset
+        The dataset in memory, in the layout of :func:`hydro_dataset` (``excitation``
+        complex).
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        If the file is corrupt, truncated or not in this layout; the message names it.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no hydrodynamic dataset at {path}")
+    try:
+        with xr.open_dataset(path, engine="scipy") as raw:
+            ds = raw.load()
+    except Exception as err:  # the scipy reader raises many types for a damaged file
+        raise ValueError(
+            f"cannot read hydrodynamic data from {path}: not an intact netCDF3 file "
+            f"({type(err).__name__}: {err})"
+        ) from err
+    missing = [name for name in _VARIABLES if name not in ds.variables]
+    if missing:
+        raise ValueError(f"{path} lacks the variables {missing} of a hydrodynamic dataset")
+    exc = ds["excitation"]
+    if (
+        exc.dims != ("omega", "complex")
+        or "complex" not in ds.coords
+        or [str(c) for c in ds["complex"].values] != ["re", "im"]
+    ):
+        raise ValueError(
+            f"{path}: excitation must have dims ('omega', 'complex') with complex = "
+            f"['re', 'im']; got dims {exc.dims}"
+        )
+    for name in _FREQUENCY_VARIABLES[:2]:
+        if ds[name].dims != ("omega",):
+            raise ValueError(f"{path}: {name} must have dims ('omega',); got {ds[name].dims}")
+    for name in _SCALARS:
+        if ds[name].dims != ():
+            raise ValueError(f"{path}: {name} must be a scalar; got dims {ds[name].dims}")
+    value = exc.sel(complex="re") + 1j * exc.sel(complex="im")
+    value.attrs = dict(exc.attrs)
+    return ds.drop_vars("excitation").drop_dims("complex").assign(excitation=value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,7 +314,10 @@ class HydroData:
     def __post_init__(self) -> None:
         w = np.asarray(self.omega, dtype=float)
         if w.ndim != 1 or w.size < 4 or np.any(np.diff(w) <= 0) or w[0] <= 0:
-            raise ValueError("omega must be an increasing 1-D grid of >= 4 frequencies > 0 rad/s")
+            raise ValueError(
+                "omega must be an increasing 1-D grid of >= 4 frequencies > 0 rad/s; got "
+                f"shape {w.shape}" + (f", from {w.flat[0]:g} rad/s" if w.size else "")
+            )
         for name in ("added_mass", "radiation_damping", "excitation"):
             arr = np.asarray(getattr(self, name))
             if arr.shape != w.shape:
@@ -147,17 +344,24 @@ class HydroData:
 
     @classmethod
     def from_xarray(cls, ds: xr.Dataset) -> HydroData:
-        """Build from a dataset in the layout of :meth:`to_xarray` (or its netCDF form)."""
+        """Build from a dataset in the layout of :func:`hydro_dataset` (complex excitation).
+
+        Files are read with :meth:`from_netcdf`.
+        """
+        missing = [name for name in _VARIABLES if name not in ds.variables]
+        if missing:
+            raise ValueError(f"ds lacks the variables {missing} of a hydrodynamic dataset")
         exc = ds["excitation"]
-        if "complex" in exc.dims:
-            excitation = exc.sel(complex="re").values + 1j * exc.sel(complex="im").values
-        else:
-            excitation = exc.values.astype(complex)
+        if exc.dims != ("omega",):
+            raise ValueError(
+                f"ds['excitation'] must be complex with dims ('omega',); got dims {exc.dims} "
+                "(read files with HydroData.from_netcdf)"
+            )
         return cls(
             omega=ds["omega"].values.astype(float),
             added_mass=ds["added_mass"].values.astype(float),
             radiation_damping=ds["radiation_damping"].values.astype(float),
-            excitation=np.asarray(excitation, dtype=complex),
+            excitation=exc.values.astype(complex),
             added_mass_inf=float(ds["added_mass_inf"]),
             hydrostatic_stiffness=float(ds["hydrostatic_stiffness"]),
             displaced_mass=float(ds["displaced_mass"]),
@@ -166,70 +370,41 @@ class HydroData:
 
     @classmethod
     def from_netcdf(cls, path: str | Path) -> HydroData:
-        """Read a dataset written by :meth:`to_netcdf` or :mod:`wec_gym.physics.bem`."""
-        with xr.open_dataset(path) as ds:
-            return cls.from_xarray(ds.load())
-
-    @classmethod
-    def cylinder(
-        cls,
-        diameter: float,
-        draft: float,
-        water_depth: float,
-        rho: float = 1025.0,
-        g: float = 9.81,
-        **bem_options: Any,
-    ) -> HydroData:
-        """Compute the coefficients of a floating vertical cylinder with Capytaine.
-
-        Needs the ``bem`` extra. See
-        :func:`wec_gym.physics.bem.compute_cylinder_hydrodynamics` for ``bem_options``.
+        """Read a file written by :meth:`to_netcdf` (or ``wec-gym bem``).
 
         Parameters
         ----------
-        diameter : float
-            Cylinder diameter [m].
-        draft : float
-            Draft [m].
-        water_depth : float
-            Water depth [m].
-        rho : float
-            Water density [kg/m^3].
-        g : float
-            Gravitational acceleration [m/s^2].
-        """
-        from .bem import compute_cylinder_hydrodynamics
+        path : str or pathlib.Path
+            Input file, see :func:`read_hydro_netcdf`.
 
-        ds = compute_cylinder_hydrodynamics(
-            diameter=diameter, draft=draft, water_depth=water_depth, rho=rho, g=g, **bem_options
-        )
-        return cls.from_xarray(ds)
+        Raises
+        ------
+        ValueError
+            If the file is corrupt, truncated, not in the layout of this module or holds
+            inconsistent data; the message names the file.
+        """
+        ds = read_hydro_netcdf(path)
+        try:
+            return cls.from_xarray(ds)
+        except ValueError as err:
+            raise ValueError(f"{Path(path)}: {err}") from err
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset with units and long names as attributes; ``excitation`` is complex."""
-        coords = {"omega": ("omega", self.omega)}
-        data = {
-            "added_mass": ("omega", self.added_mass),
-            "radiation_damping": ("omega", self.radiation_damping),
-            "excitation": ("omega", self.excitation),
-            "added_mass_inf": ((), self.added_mass_inf),
-            "hydrostatic_stiffness": ((), self.hydrostatic_stiffness),
-            "displaced_mass": ((), self.displaced_mass),
-        }
-        ds = xr.Dataset(data, coords=coords, attrs=dict(self.attrs))
-        for name, (units, long_name) in _UNITS.items():
-            ds[name].attrs.update(units=units, long_name=long_name)
-        return ds
+        return hydro_dataset(
+            self.omega,
+            self.added_mass,
+            self.radiation_damping,
+            self.excitation,
+            self.added_mass_inf,
+            self.hydrostatic_stiffness,
+            self.displaced_mass,
+            self.attrs,
+        )
 
-    def to_netcdf(self, path: str | Path) -> None:
-        """Write as netCDF3 (complex excitation split along a ``complex`` dimension)."""
-        ds = self.to_xarray()
-        exc = ds["excitation"]
-        split = xr.concat([exc.real, exc.imag], dim="complex").transpose("omega", "complex")
-        split = split.assign_coords(complex=["re", "im"])
-        split.attrs = exc.attrs
-        ds["excitation"] = split
-        ds.to_netcdf(path, engine="scipy")
+    def to_netcdf(self, path: str | Path) -> Path:
+        """Write as netCDF3 with :func:`write_hydro_netcdf`; returns the file [path]."""
+        return write_hydro_netcdf(self, path)
 
     # ----------------------------------------------------------------- properties
     def _attr(self, name: str) -> float:
@@ -274,7 +449,7 @@ class HydroData:
             raise ValueError(
                 f"omega must lie in the hydrodynamic data range [{lo:g}, {hi:g}] rad/s; got "
                 f"[{np.min(omega):g}, {np.max(omega):g}] rad/s (narrow the wave's omega_range "
-                "or compute a wider dataset with HydroData.cylinder)"
+                "or compute a wider dataset with wec_gym.physics.bem.cylinder_hydro_data)"
             )
 
     def added_mass_at(self, omega: ArrayLike) -> FloatArray:
@@ -297,11 +472,18 @@ class HydroData:
         return np.asarray(s["excitation_re"](w) + 1j * s["excitation_im"](w))
 
     @cached_property
-    def radiation_state_space(self) -> RadiationStateSpace:
-        """State-space radiation model fitted with the default tolerance (cached)."""
-        from .radiation import fit_radiation_state_space
+    def radiation_state_space(self) -> Any:
+        """State-space radiation model fitted with the default tolerance (cached).
 
-        return fit_radiation_state_space(self)
+        A :class:`wec_gym.physics.radiation.RadiationStateSpace`, the result of
+        ``fit_radiation_state_space(self)``, computed once per instance (and pickled with
+        it).
+        """
+        if _radiation_fit is None:
+            raise RuntimeError(
+                "no radiation fit is registered; import wec_gym.physics.radiation first"
+            )
+        return _radiation_fit(self)
 
 
 def _load_default() -> HydroData:

@@ -129,14 +129,23 @@ def wave_to_wire_run(
     mech, pto = model.mechanics, model.pto
     ss_a, ss_b, ss_c = model.radiation.bands, model.radiation.input, model.radiation.output
     gen, circ, load = pto.generator, pto.circuit, pto.load
-    exc_t0, exc_h, exc_value, exc_slope = excitation.t0, excitation.h, excitation.value, excitation.slope
+    exc_t0, exc_h, exc_value, exc_slope = (
+        excitation.t0,
+        excitation.h,
+        excitation.value,
+        excitation.slope,
+    )
     motion_z, motion_v = motion.position, motion.velocity
     out_state, out_work = record.series, record.work
     record_every = record.every
     n = ss_b.shape[0]
     prescribed = motion_z.shape[0] > 0
     inertia, stiffness, damping = mech.inertia, mech.hydrostatic_stiffness, pto.damping
-    inductance, r_stator, r_cable = circ.phase_inductance, circ.stator_resistance, circ.cable_resistance
+    inductance, r_stator, r_cable = (
+        circ.phase_inductance,
+        circ.stator_resistance,
+        circ.cable_resistance,
+    )
     v_f, r_on = circ.forward_voltage, circ.on_resistance
     r_phase = r_stator + r_cable
     cap, source = load.capacitance, load.source_voltage
@@ -356,7 +365,9 @@ def wave_to_wire_run(
                         if load_kind == LOAD_BATTERY:
                             p_load = v_cap * (v_cap - source) / r_load
                 else:
-                    p_load = load.star_factor * r_load * (i_new[0] ** 2 + i_new[1] ** 2 + i_new[2] ** 2)
+                    p_load = (
+                        load.star_factor * r_load * (i_new[0] ** 2 + i_new[1] ** 2 + i_new[2] ** 2)
+                    )
             out_state[row, POSITION] = z
             out_state[row, VELOCITY] = v
             out_state[row, PTO_FORCE] = f_pto
@@ -395,7 +406,12 @@ def heave_run_convolution(
     first ``N_MECHANICAL_WORK`` columns of ``out_work[n]``.
     """
     inertia, stiffness = mech.inertia, mech.hydrostatic_stiffness
-    exc_t0, exc_h, exc_value, exc_slope = excitation.t0, excitation.h, excitation.value, excitation.slope
+    exc_t0, exc_h, exc_value, exc_slope = (
+        excitation.t0,
+        excitation.h,
+        excitation.value,
+        excitation.slope,
+    )
     m_irf = irf.shape[0]
     vel = np.zeros(n_steps + 1)
     z, v = z0, v0

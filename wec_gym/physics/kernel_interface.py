@@ -330,7 +330,9 @@ class Recording(NamedTuple):
     @classmethod
     def rows(cls, n_rows: int, every: int, start: int = 0) -> Recording:
         """A zeroed recording of ``n_rows`` rows."""
-        return cls(int(every), int(start), np.zeros((n_rows, N_SERIES)), np.zeros((n_rows, N_WORK)))
+        return cls(
+            int(every), int(start), np.zeros((n_rows, N_SERIES)), np.zeros((n_rows, N_WORK))
+        )
 
 
 def compiled_entry(function: Callable[..., Any], *arguments: Any) -> Callable[..., Any]:
@@ -346,4 +348,4 @@ def compiled_entry(function: Callable[..., Any], *arguments: Any) -> Callable[..
     if not isinstance(function, nb.core.dispatcher.Dispatcher):
         return function
     signature = tuple(function.typeof_pyval(a) for a in arguments)
-    return function.compile(signature)  # type: ignore[no-any-return]
+    return function.compile(signature)

@@ -193,7 +193,9 @@ def wave_to_wire_run_reference(
                 i_use, v_step = sol[:3], sol[3]
                 p_load = v_step * (v_step - (source if load_kind == LOAD_BATTERY else 0.0)) / r
                 sign = PATTERN_SIGN[pattern]
-                work[DIODE_LOSS] += dt * np.sum(np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2))
+                work[DIODE_LOSS] += dt * np.sum(
+                    np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2)
+                )
             work[EMF_WORK] += dt * emf @ i_use
             work[STATOR_COPPER_LOSS] += dt * r_stator * np.sum(i_use**2)
             work[CABLE_COPPER_LOSS] += dt * r_cable * np.sum(i_use**2)
@@ -221,14 +223,14 @@ def wave_to_wire_run_reference(
                 derivative = np.concatenate([[vs, accel], a_matrix @ xs + ss_b * vs])
                 return derivative, np.array([f_e * vs, f_rad * vs, -f_pto * vs, f_x * vs])
 
-            state = np.concatenate([[z, v], x])
-            k1, p1 = rates(0.0, 0.0, state)
-            k2, p2 = rates(dt / 2, 0.5, state + dt / 2 * k1)
-            k3, p3 = rates(dt / 2, 0.5, state + dt / 2 * k2)
-            k4, p4 = rates(dt, 1.0, state + dt * k3)
-            state = state + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            stage = np.concatenate([[z, v], x])
+            k1, p1 = rates(0.0, 0.0, stage)
+            k2, p2 = rates(dt / 2, 0.5, stage + dt / 2 * k1)
+            k3, p3 = rates(dt / 2, 0.5, stage + dt / 2 * k2)
+            k4, p4 = rates(dt, 1.0, stage + dt * k3)
+            stage = stage + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             work[:N_MECHANICAL_WORK] += dt / 6 * (p1 + 2 * p2 + 2 * p3 + p4)
-            z, v, x = state[0], state[1], state[2:]
+            z, v, x = stage[0], stage[1], stage[2:]
         if (step + 1) % record_every == 0:
             g_end = grad(z, gen)
             v_dc = i_dc = 0.0

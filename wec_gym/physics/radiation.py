@@ -12,6 +12,11 @@ replaces the convolution at O(order) cost per step. It is realised from samples 
 ``K(t)`` by the eigensystem realisation algorithm (Hankel matrix SVD, Kung's method),
 mapped to continuous time through the matrix logarithm, and its order is the smallest
 that fits both ``B(omega)`` and ``A(omega) - A_inf`` within the stated tolerance.
+
+This module builds on :mod:`wec_gym.physics.hydro` and installs
+:func:`fit_radiation_state_space` there as the fit behind
+:attr:`~wec_gym.physics.hydro.HydroData.radiation_state_space` (the data layer does not
+import this one).
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
-from .hydro import HydroData
+from .hydro import HydroData, register_radiation_fit
 
 __all__ = [
     "RadiationStateSpace",
@@ -305,3 +310,6 @@ def fit_radiation_state_space(
         stacklevel=2,
     )
     return best
+
+
+register_radiation_fit(fit_radiation_state_space)

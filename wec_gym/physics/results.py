@@ -281,5 +281,3 @@ class SimulationResult:
         else:
             raise ValueError(f"path must end in .nc or .csv; got {str(path)!r}")
         return path
-
-

@@ -101,10 +101,8 @@ def from_dict(data: Any, types: Iterable[type] = (), path: str = "config") -> An
 def _build(data: Any, registry: Mapping[str, type], path: str) -> Any:
     if isinstance(data, Mapping):
         name = data.get("type")
-        if name not in registry:
-            raise ValueError(
-                f"{path}: 'type' must be one of {sorted(registry)}; got {name!r}"
-            )
+        if not isinstance(name, str) or name not in registry:
+            raise ValueError(f"{path}: 'type' must be one of {sorted(registry)}; got {name!r}")
         cls = registry[name]
         fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
         unknown = sorted(set(data) - set(fields) - {"type"})

@@ -156,7 +156,7 @@ def _call_schedule(function: Callable[..., ArrayLike], t: FloatArray) -> FloatAr
         values = np.empty_like(t)
         for i, ti in enumerate(t.tolist()):
             value = function(ti)
-            values[i:i + 1] = _schedule_array(value, f"resistance({ti:g}) returned")
+            values[i : i + 1] = _schedule_array(value, f"resistance({ti:g}) returned")
             if np.ndim(value) != 0 and np.size(value) != 1:
                 raise TypeError(
                     f"resistance({ti:g}) must return one value [ohm]; got {value!r}"
@@ -521,7 +521,9 @@ class Simulator:
         if self.motion is not None:
             raise ValueError("run_interval drives free mechanics; use advance() with a motion")
         if not (0.0 < resistance <= MAX_RESISTANCE):
-            raise ValueError(f"resistance must be in (0, {MAX_RESISTANCE:g}] ohm; got {resistance!r}")
+            raise ValueError(
+                f"resistance must be in (0, {MAX_RESISTANCE:g}] ohm; got {resistance!r}"
+            )
         self._ensure_tabulated(n_steps)
         self._resistance[0] = resistance
         arguments = (

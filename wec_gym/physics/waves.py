@@ -13,6 +13,12 @@ Irregular waves (seed study, eqs. 2-4): component amplitudes
 ``a_i = sqrt(2 S(omega_i) d omega)`` and phases uniform in ``[0, 2 pi)``. Each
 frequency lies at a random position inside its bin, so that the record does not repeat
 with the period ``2 pi / d omega`` of an evenly spaced grid.
+
+Linear wave kinematics, for the whole package: the dispersion relation
+``omega^2 = g k tanh(k h)`` (:func:`wavenumber`), the group velocity
+``c_g = (omega / k) / 2 (1 + 2 k h / sinh(2 k h))`` (:func:`group_velocity`) and the
+incident wave power per metre of crest ``J = rho g int S(omega) c_g(omega) d omega``
+(:func:`wave_power`).
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import integrate
 
+from .constants import RHO, G
 from .signals import harmonic_sum
 
 __all__ = [
@@ -37,9 +44,12 @@ __all__ = [
     "bretschneider_spectrum",
     "energy_period_ratio",
     "estimate_sea_state",
+    "group_velocity",
     "jonswap_spectrum",
     "pierson_moskowitz_spectrum",
     "spectral_moment",
+    "wave_power",
+    "wavenumber",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -204,6 +214,103 @@ def spectral_moment(omega: ArrayLike, spectrum: ArrayLike, order: int = 0) -> fl
     """
     w = np.asarray(omega, dtype=float)
     return float(np.trapezoid(w**order * np.asarray(spectrum, dtype=float), w))
+
+
+def _check_kinematics(omega: ArrayLike, water_depth: float, g: float) -> FloatArray:
+    """``omega`` as a float array, after checking the three inputs of the dispersion relation."""
+    om = np.asarray(omega, dtype=float)
+    bad = ~(np.isfinite(om) & (om > 0.0))
+    if np.any(bad):
+        raise ValueError(
+            f"omega must be finite angular frequencies in (0, inf) rad/s; got {om[bad].flat[0]!r}"
+        )
+    if not (water_depth > 0.0):  # also rejects NaN
+        raise ValueError(f"water_depth must be in (0, inf] m; got {water_depth!r}")
+    if not (np.isfinite(g) and g > 0.0):
+        raise ValueError(f"g must be a finite acceleration in (0, inf) m/s^2; got {g!r}")
+    return om
+
+
+def wavenumber(omega: ArrayLike, water_depth: float, g: float = G) -> FloatArray:
+    """Wavenumber from the linear dispersion relation.
+
+    .. math:: \\omega^2 = g k \\tanh(k h)
+
+    Solved by Newton's method started above the root (the residual is convex in ``k``),
+    to a relative step of 1e-14.
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s], finite and > 0.
+    water_depth : float
+        Water depth ``h`` [m], > 0; ``np.inf`` for deep water.
+    g : float
+        Gravitational acceleration [m/s^2], > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Wavenumber ``k`` [rad/m], of the shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If an input is out of range.
+    """
+    om = _check_kinematics(omega, water_depth, g)
+    k_deep = om**2 / g
+    if np.isinf(water_depth):
+        return k_deep
+    # Newton iteration on f(k) = k tanh(kh) - k_deep, started above the root (f convex)
+    k = np.maximum(k_deep, om / np.sqrt(g * water_depth))
+    for _ in range(100):
+        th = np.tanh(k * water_depth)
+        f = k * th - k_deep
+        df = th + k * water_depth * (1.0 - th**2)
+        step = f / df
+        k = k - step
+        if np.all(np.abs(step) <= 1e-14 * k):
+            break
+    return k
+
+
+def group_velocity(omega: ArrayLike, water_depth: float, g: float = G) -> FloatArray:
+    """Group velocity of linear waves: the speed at which their energy travels.
+
+    .. math:: c_g = \\frac{\\omega}{2 k}
+              \\left(1 + \\frac{2 k h}{\\sinh(2 k h)}\\right)
+
+    with ``k`` from :func:`wavenumber`. It tends to ``g / (2 omega)`` in deep water
+    (``k h -> inf``) and to ``sqrt(g h)`` in shallow water (``k h -> 0``).
+
+    Parameters
+    ----------
+    omega : array_like
+        Angular frequency [rad/s], finite and > 0.
+    water_depth : float
+        Water depth ``h`` [m], > 0; ``np.inf`` for deep water.
+    g : float
+        Gravitational acceleration [m/s^2], > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Group velocity ``c_g`` [m/s], of the shape of ``omega``.
+
+    Raises
+    ------
+    ValueError
+        If an input is out of range.
+    """
+    om = _check_kinematics(omega, water_depth, g)
+    if np.isinf(water_depth):
+        return g / (2.0 * om)
+    k = wavenumber(om, water_depth, g)
+    x = 2.0 * k * water_depth
+    # x / sinh(x) = 2 x e^-x / (1 - e^-2x): no overflow in deep water, exact as x -> 0
+    ratio = 2.0 * x * np.exp(-x) / -np.expm1(-2.0 * x)
+    return 0.5 * om / k * (1.0 + ratio)
 
 
 @dataclass(frozen=True)
@@ -482,3 +589,44 @@ def estimate_sea_state(
         raise ValueError("elevation has no variance: no sea state to estimate")
     energy_period = float(np.trapezoid(density / f, f)) / m0
     return hs, energy_period / energy_period_ratio(spectrum, gamma)
+
+
+def wave_power(wave: Wave, water_depth: float, rho: float = RHO, g: float = G) -> float:
+    """Incident wave power per metre of crest (energy flux of the undisturbed waves).
+
+    .. math:: J = \\rho g \\int S(\\omega)\\, c_g(\\omega)\\, d\\omega
+
+    for an :class:`IrregularWave` (its spectrum over its band, 2,000-point trapezoidal
+    rule), and ``J = rho g sum_i a_i^2 c_g(omega_i) / 2`` over the components of any
+    other wave (a :class:`RegularWave`, a :class:`RealisedWave`).
+
+    Parameters
+    ----------
+    wave : Wave
+        The sea state.
+    water_depth : float
+        Water depth [m], > 0; ``np.inf`` for deep water.
+    rho : float
+        Water density [kg/m^3], > 0.
+    g : float
+        Gravitational acceleration [m/s^2], > 0.
+
+    Returns
+    -------
+    float
+        Wave power ``J`` [W/m].
+
+    Raises
+    ------
+    ValueError
+        If an input is out of range.
+    """
+    if not (np.isfinite(rho) and rho > 0.0):
+        raise ValueError(f"rho must be a finite density in (0, inf) kg/m^3; got {rho!r}")
+    if isinstance(wave, IrregularWave):
+        omega = np.linspace(*wave.band, 2000)
+        c_g = group_velocity(omega, water_depth, g)
+        return float(rho * g * np.trapezoid(wave.spectral_density(omega) * c_g, omega))
+    comps = wave.components()
+    c_g = group_velocity(comps.omega, water_depth, g)
+    return float(0.5 * rho * g * np.sum(comps.amplitude**2 * c_g))
