@@ -151,16 +151,15 @@ def _schedule_array(values: object, what: str) -> FloatArray:
 def _call_schedule(function: Callable[..., ArrayLike], t: FloatArray) -> FloatArray:
     """``function`` at the step times: vectorised if it takes the array, else per time."""
     try:
-        values = np.broadcast_to(np.asarray(function(t), dtype=float), t.shape).copy()
+        return np.broadcast_to(np.asarray(function(t), dtype=float), t.shape).copy()
     except (TypeError, ValueError):  # e.g. ``lambda t: 0.5 if t > 3 else 50.0``
-        values = np.empty_like(t)
-        for i, ti in enumerate(t.tolist()):
-            value = function(ti)
-            values[i : i + 1] = _schedule_array(value, f"resistance({ti:g}) returned")
-            if np.ndim(value) != 0 and np.size(value) != 1:
-                raise TypeError(
-                    f"resistance({ti:g}) must return one value [ohm]; got {value!r}"
-                ) from None
+        pass
+    values = np.empty_like(t)
+    for i, ti in enumerate(t.tolist()):
+        value = _schedule_array(function(ti), f"resistance({ti:g}) returned")
+        if value.size != 1:
+            raise TypeError(f"resistance({ti:g}) must return one value [ohm]; got {value!r}")
+        values[i] = value[0]
     return values
 
 
