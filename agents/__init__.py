@@ -1,8 +1,15 @@
-"""Controllers of the load resistance, all behind one SB3-style ``predict`` interface."""
+"""Controllers of the load resistance, all behind one SB3-style ``predict`` interface.
 
+Every controller is a :class:`~wec_gym.evaluation.Predictor`; the baselines are
+written for one observation on :class:`~agents.base.BatchPredictor`, which carries
+their memory of each env in the ``state`` that ``predict`` returns.
+"""
+
+from .base import BatchPredictor
 from .baselines import (
     ConstantLoadAgent,
     EstimatedSeaStateAgent,
+    EstimatorMemory,
     OptimalResistanceTable,
     SeaStateOracleAgent,
     SwitchingLoadAgent,
@@ -10,8 +17,10 @@ from .baselines import (
 )
 
 __all__ = [
+    "BatchPredictor",
     "ConstantLoadAgent",
     "EstimatedSeaStateAgent",
+    "EstimatorMemory",
     "OptimalResistanceTable",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",

@@ -1,9 +1,14 @@
 """Baseline load controllers with the stable-baselines3 ``predict`` interface.
 
-Every controller answers ``predict(observation, state=None, episode_start=None,
-deterministic=True) -> (action, state)`` for one observation or a batch, so that
+Every controller is a :class:`~agents.base.BatchPredictor`: written for one
+observation, it answers ``predict(observation, state=None, episode_start=None,
+deterministic=True) -> (action, state)`` for one observation or a batch, with its
+memory of each env in ``state``, so that :func:`wec_gym.evaluation.evaluate`,
 ``stable_baselines3.common.evaluation.evaluate_policy`` and the benchmarks treat RL
-policies and baselines alike. Actions are the env's log-mapped resistance in [-1, 1].
+policies and baselines alike, in one env or a vector env of subprocesses. Actions are
+the env's log-mapped resistance in [-1, 1]. Each controller is built for an
+:class:`~wec_gym.envs.EnvConfig` and reads its signals where that config's
+observation layout puts them.
 """
 
 from __future__ import annotations
@@ -13,40 +18,81 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 from scipy.interpolate import RegularGridInterpolator
 
-from wec_gym.envs import WaveToWireEnv, resistance_to_action
+from wec_gym.envs import EnvConfig, SeaState, SeaStateDistribution, WaveToWireEnv
+from wec_gym.evaluation import evaluate
 from wec_gym.optimize import golden_section_maximum, optimize_load
+from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
+
+from .base import BatchPredictor, checked_action
 
 __all__ = [
     "ConstantLoadAgent",
     "EstimatedSeaStateAgent",
+    "EstimatorMemory",
     "OptimalResistanceTable",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
     "tune_switching_agent",
 ]
 
-Observation = NDArray[np.float32]
-
 #: File name of the shipped optimal-load table (in ``wec_gym/data``).
 DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
 
 
-def _batch(observation: Observation) -> tuple[NDArray[np.float64], bool]:
-    obs = np.asarray(observation, dtype=np.float64)
-    return (obs[None, :], True) if obs.ndim == 1 else (obs, False)
+def _env_config(env_config: Any, owner: str) -> EnvConfig:
+    """The env config a controller is built for (default ``EnvConfig()``)."""
+    if env_config is None:
+        return EnvConfig()
+    if isinstance(env_config, dict):
+        return EnvConfig.from_dict(env_config)
+    if not isinstance(env_config, EnvConfig):
+        hint = (
+            " (pass env.unwrapped.env_config for an env)"
+            if hasattr(env_config, "unwrapped")
+            else ""
+        )
+        raise TypeError(
+            f"{owner} needs env_config, an EnvConfig or its to_dict(); got "
+            f"{type(env_config).__name__}{hint}"
+        )
+    return env_config
 
 
-def _actions(values: Sequence[float], single: bool) -> NDArray[np.float32]:
-    out = np.asarray(values, dtype=np.float32).reshape(-1, 1)
-    return out[0] if single else out
+def _observed_index(env_config: EnvConfig, name: str, owner: str) -> int:
+    """Position of the newest sample of ``name``, or a ValueError saying it is missing."""
+    if name not in env_config.observations:
+        raise ValueError(
+            f"{owner} reads {name!r} from the observation, but env_config.observations is "
+            f"{env_config.observations}; add {name!r} to the observations"
+        )
+    return env_config.observation_layout.index(name, 0)
+
+
+def _resistance_range(value: Sequence[float]) -> tuple[float, float]:
+    try:
+        r_min, r_max = (float(r) for r in value)
+    except (TypeError, ValueError):
+        r_min = r_max = math.nan
+    if not (math.isfinite(r_min) and math.isfinite(r_max) and 0.0 < r_min < r_max):
+        raise ValueError(
+            f"resistance_range must be (R_min, R_max) with 0 < R_min < R_max [ohm]; got {value!r}"
+        )
+    return r_min, r_max
+
+
+def _positive(name: str, value: Any) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"{name} must be a finite time > 0 s; got {value!r}")
+    return v
 
 
 @dataclass(frozen=True)
@@ -105,208 +151,253 @@ class OptimalResistanceTable:
         return float(np.exp(self._interp([[h, t]])[0]))
 
 
-class ConstantLoadAgent:
+class ConstantLoadAgent(BatchPredictor[None]):
     """Holds one resistance: the seed study's passive operating mode.
 
     Parameters
     ----------
     resistance : float
-        Load resistance [ohm].
-    resistance_range : (float, float)
-        The env's ``(R_min, R_max)`` [ohm].
+        Load resistance [ohm], inside the env's resistance range.
+    env_config : EnvConfig or (float, float), optional
+        The env (its ``resistance_range`` is used) or its ``(R_min, R_max)`` [ohm];
+        default :data:`~wec_gym.physics.constants.DEFAULT_RESISTANCE_RANGE`.
     """
 
     def __init__(
-        self, resistance: float, resistance_range: tuple[float, float] = (0.5, 50.0)
-    ) -> None:
-        self.resistance = float(resistance)
-        self.action = resistance_to_action(self.resistance, *resistance_range)
-
-    def predict(
         self,
-        observation: Observation,
-        state: Any = None,
-        episode_start: NDArray[np.bool_] | None = None,
-        deterministic: bool = True,
-    ) -> tuple[NDArray[np.float32], Any]:
-        """The constant action for each observation of the batch."""
-        obs, single = _batch(observation)
-        return _actions([self.action] * obs.shape[0], single), state
+        resistance: float,
+        env_config: EnvConfig | tuple[float, float] | None = None,
+    ) -> None:
+        if env_config is None:
+            resistance_range = DEFAULT_RESISTANCE_RANGE
+        elif isinstance(env_config, (tuple, list)):
+            resistance_range = _resistance_range(env_config)
+        else:
+            resistance_range = _env_config(env_config, "ConstantLoadAgent").resistance_range
+        self.resistance_range = resistance_range
+        self.action = checked_action("resistance", resistance, resistance_range)
+        self.resistance = float(resistance)
+
+    def initial_memory(self) -> None:
+        """No memory."""
+        return None
+
+    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
+        """The constant action."""
+        return self.action, None
 
 
-class SeaStateOracleAgent:
+class SeaStateOracleAgent(BatchPredictor[None]):
     """Told the episode's true sea state, holds the golden-section optimum for it.
 
-    The upper bound of what the seed study's sea-state-by-sea-state method can give.
+    The upper bound of what the seed study's sea-state-by-sea-state method can give. It
+    reads ``Hs`` [m] and ``Tp`` [s] from the last two entries of the observation, which
+    :class:`~wec_gym.envs.SeaStateObservation` appends (``observes_sea_state`` is
+    ``True``, so :func:`wec_gym.evaluation.evaluate` wraps the env). A sea state of
+    ``env_config`` that matches the observed pair to float32 precision gives the exact
+    ``Hs``, ``Tp``, spectrum and ``gamma``; otherwise the observed pair is used (and an
+    on-demand search assumes the spectrum of ``env_config``'s first sea state).
 
     Parameters
     ----------
-    env : WaveToWireEnv or gymnasium.Env wrapping one
-        The environment whose ``current_sea_state`` the oracle reads.
+    env_config : EnvConfig, optional
+        The env the oracle acts in; default ``EnvConfig()``.
     table : OptimalResistanceTable, optional
-        Sweep results; without one the optimum is computed on demand (and cached) by
-        :func:`wec_gym.optimize.optimize_load`.
+        Sweep results; without one the optimum is computed on demand (and remembered
+        per sea state) by :func:`wec_gym.optimize.optimize_load`.
     duration : float
         Simulated time per evaluation of an on-demand search [s].
     seeds : sequence of int
         Wave seeds of an on-demand search.
     """
 
+    observes_sea_state = True
+
     def __init__(
         self,
-        env: Any,
+        env_config: EnvConfig | None = None,
         table: OptimalResistanceTable | None = None,
         duration: float = 600.0,
         seeds: Sequence[int] = (0,),
     ) -> None:
-        self.env: WaveToWireEnv = env.unwrapped
+        self.env_config = _env_config(env_config, "SeaStateOracleAgent")
+        if table is not None and not isinstance(table, OptimalResistanceTable):
+            raise TypeError(
+                f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
+            )
         self.table = table
-        self.duration = float(duration)
-        self.seeds = tuple(seeds)
-        self._cache: dict[tuple[float, float, str], float] = {}
+        self.duration = _positive("duration", duration)
+        self.seeds = tuple(int(s) for s in seeds)
+        if not self.seeds:
+            raise ValueError(f"seeds must hold at least one wave seed; got {seeds!r}")
+        sea = self.env_config.sea_state
+        self._sea_states = sea.sea_states if isinstance(sea, SeaStateDistribution) else (sea,)
+        self._size = self.env_config.observation_layout.size + 2
+        self._cache: dict[tuple[float, float], float] = {}
 
-    def optimal_resistance(self, Hs: float, Tp: float, spectrum: str) -> float:
-        """Golden-section optimum for a sea state [ohm]."""
-        key = (Hs, Tp, spectrum)
+    def _sea_state(self, hs: float, tp: float) -> SeaState:
+        for sea in self._sea_states:
+            if np.float32(sea.Hs) == np.float32(hs) and np.float32(sea.Tp) == np.float32(tp):
+                return sea
+        first = self._sea_states[0]
+        return SeaState(Hs=hs, Tp=tp, spectrum=first.spectrum, gamma=first.gamma)
+
+    def optimal_resistance(self, Hs: float, Tp: float) -> float:
+        """Golden-section optimum for a sea state (Hs [m], Tp [s]) [ohm], in the range."""
+        key = (float(Hs), float(Tp))
         if key not in self._cache:
+            sea = self._sea_state(*key)
+            r_min, r_max = self.env_config.resistance_range
             if self.table is not None:
-                r = self.table.resistance(Hs, Tp)
+                r = self.table.resistance(sea.Hs, sea.Tp)
             else:
-                wave = IrregularWave(Hs=Hs, Tp=Tp, spectrum=spectrum)  # type: ignore[arg-type]
+                wave = IrregularWave(
+                    Hs=sea.Hs, Tp=sea.Tp, spectrum=sea.spectrum, gamma=sea.gamma,  # type: ignore[arg-type]
+                )  # fmt: skip
                 r = optimize_load(
-                    self.env.config, wave, self.duration, bounds=(self.env.r_min, self.env.r_max),
+                    self.env_config.config, wave, self.duration, bounds=(r_min, r_max),
                     seeds=self.seeds,
                 ).R  # fmt: skip
-            self._cache[key] = min(max(r, self.env.r_min), self.env.r_max)
+            self._cache[key] = min(max(r, r_min), r_max)
         return self._cache[key]
 
-    def predict(
-        self,
-        observation: Observation,
-        state: Any = None,
-        episode_start: NDArray[np.bool_] | None = None,
-        deterministic: bool = True,
-    ) -> tuple[NDArray[np.float32], Any]:
-        """The optimum's action for the env's current sea state."""
-        obs, single = _batch(observation)
-        sea = self.env.current_sea_state
-        if sea is None:
-            raise RuntimeError("the environment has not been reset")
-        action = self.env.action_of(self.optimal_resistance(sea.Hs, sea.Tp, sea.spectrum))
-        return _actions([action] * obs.shape[0], single), state
+    def initial_memory(self) -> None:
+        """No memory: the sea state is in every observation."""
+        return None
+
+    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
+        """The optimum's action for the observed sea state."""
+        if observation.shape != (self._size,):
+            raise ValueError(
+                f"SeaStateOracleAgent needs the observation with SeaStateObservation "
+                f"appended: {self._size} entries for this env config; got "
+                f"{observation.shape[0]}"
+            )
+        r = self.optimal_resistance(float(observation[-2]), float(observation[-1]))
+        return checked_action("resistance", r, self.env_config.resistance_range), None
 
 
-class EstimatedSeaStateAgent:
+class EstimatorMemory(NamedTuple):
+    """What :class:`EstimatedSeaStateAgent` remembers of one env's episode.
+
+    Attributes
+    ----------
+    record : tuple of float
+        The elevation samples of the sliding window, oldest first [m].
+    steps : int
+        Observations seen in the episode.
+    resistance : float
+        Resistance in force [ohm].
+    estimates : tuple of (float, float)
+        Every estimate ``(Hs [m], Tp [s])`` of the episode, in order.
+    """
+
+    record: tuple[float, ...]
+    steps: int
+    resistance: float
+    estimates: tuple[tuple[float, float], ...]
+
+
+class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
     """Estimates Hs and Tp from the observed elevation and looks the optimum up.
 
-    What a deployment of the seed study's method would do: no oracle, only the
-    elevation signal over a sliding window (spectral moments, see
-    :func:`wec_gym.physics.waves.estimate_sea_state`), then the sweep table. Until
-    ``min_window`` seconds have been seen it holds ``initial_resistance``.
+    What a deployment of the seed study's method would do: no oracle, only the newest
+    elevation sample of each observation collected over a sliding window (spectral
+    moments, see :func:`wec_gym.physics.waves.estimate_sea_state`), then the sweep
+    table. Until ``min_window`` seconds have been seen it holds ``initial_resistance``.
+    The estimates of an episode are in its memory (:class:`EstimatorMemory`, the
+    ``state`` that ``predict`` returns).
 
     Parameters
     ----------
+    env_config : EnvConfig, optional
+        The env; it must observe ``"eta"``. Its ``ctrl_dt`` is the spacing of the
+        samples. Default ``EnvConfig()``.
     table : OptimalResistanceTable, optional
         Sweep results for the site; default the shipped table
         (:meth:`OptimalResistanceTable.default`).
-    ctrl_dt : float
-        The env's control interval (the spacing of the observed samples) [s].
-    resistance_range : (float, float)
-        The env's ``(R_min, R_max)`` [ohm].
     window : float
         Length of the sliding window [s].
     min_window : float
-        Record length needed before the first estimate [s].
+        Record length needed before the first estimate [s], at most ``window``.
     update_every : float
         Time between estimates [s].
-    elevation_index : int
-        Position of the elevation in the observation (scaled by 1 m).
     spectrum : str
         Assumed spectrum shape of the site.
     initial_resistance : float, optional
-        Resistance before the first estimate [ohm]; default the table's middle.
+        Resistance before the first estimate [ohm]; default the table's geometric
+        middle (clipped to the env's range).
     """
 
     def __init__(
         self,
+        env_config: EnvConfig | None = None,
         table: OptimalResistanceTable | None = None,
-        ctrl_dt: float = 0.25,
-        resistance_range: tuple[float, float] = (0.5, 50.0),
         window: float = 600.0,
         min_window: float = 120.0,
         update_every: float = 30.0,
-        elevation_index: int = 0,
         spectrum: str = "pierson-moskowitz",
         initial_resistance: float | None = None,
     ) -> None:
+        self.env_config = cfg = _env_config(env_config, "EstimatedSeaStateAgent")
+        if table is not None and not isinstance(table, OptimalResistanceTable):
+            raise TypeError(
+                f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
+            )
+        self.eta_index = _observed_index(cfg, "eta", "EstimatedSeaStateAgent")
         self.table = OptimalResistanceTable.default() if table is None else table
-        self.ctrl_dt = float(ctrl_dt)
-        self.resistance_range = resistance_range
-        self.window = round(window / ctrl_dt)
-        self.min_window = round(min_window / ctrl_dt)
-        self.update_every = max(1, round(update_every / ctrl_dt))
-        self.elevation_index = int(elevation_index)
+        self.ctrl_dt = cfg.ctrl_dt
+        self.resistance_range = cfg.resistance_range
+        window, min_window = _positive("window", window), _positive("min_window", min_window)
+        if min_window > window:
+            raise ValueError(
+                f"min_window must be in (0, window = {window:g}] s; got {min_window!r}"
+            )
+        self.window = max(1, round(window / cfg.ctrl_dt))
+        self.min_window = max(1, round(min_window / cfg.ctrl_dt))
+        self.update_every = max(1, round(_positive("update_every", update_every) / cfg.ctrl_dt))
+        IrregularWave(Hs=1.0, Tp=8.0, spectrum=spectrum)  # type: ignore[arg-type]
         self.spectrum = spectrum
-        ds = self.table.dataset
-        middle = float(np.exp(np.log(ds["R_opt"].values).mean()))
-        self.initial_resistance = (
-            middle if initial_resistance is None else float(initial_resistance)
-        )
-        self._records: list[list[float]] = []
-        self._steps: list[int] = []
-        self._resistance: list[float] = []
-        self.estimates: list[tuple[float, float]] = []
+        if initial_resistance is None:
+            middle = float(np.exp(np.log(self.table.dataset["R_opt"].values).mean()))
+            r_min, r_max = self.resistance_range
+            self.initial_resistance = min(max(middle, r_min), r_max)
+        else:
+            checked_action("initial_resistance", initial_resistance, self.resistance_range)
+            self.initial_resistance = float(initial_resistance)
 
-    def _reset(self, n: int, index: int | None = None) -> None:
-        while len(self._records) < n:
-            self._records.append([])
-            self._steps.append(0)
-            self._resistance.append(self.initial_resistance)
-        if index is not None:
-            self._records[index] = []
-            self._steps[index] = 0
-            self._resistance[index] = self.initial_resistance
+    def initial_memory(self) -> EstimatorMemory:
+        """An empty record and the initial resistance."""
+        return EstimatorMemory((), 0, self.initial_resistance, ())
 
-    def predict(
-        self,
-        observation: Observation,
-        state: Any = None,
-        episode_start: NDArray[np.bool_] | None = None,
-        deterministic: bool = True,
-    ) -> tuple[NDArray[np.float32], Any]:
+    def act(
+        self, observation: NDArray[np.float64], memory: EstimatorMemory
+    ) -> tuple[float, EstimatorMemory]:
         """Append the elevation sample, re-estimate when due, act on the table's optimum."""
-        obs, single = _batch(observation)
-        self._reset(obs.shape[0])
-        actions = []
-        for i, row in enumerate(obs):
-            if episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[i]):
-                self._reset(obs.shape[0], i)
-            record = self._records[i]
-            record.append(float(row[self.elevation_index]))
-            del record[: max(0, len(record) - self.window)]
-            self._steps[i] += 1
-            if len(record) >= self.min_window and self._steps[i] % self.update_every == 0:
-                try:
-                    hs, tp = estimate_sea_state(
-                        np.array(record), self.ctrl_dt, spectrum=self.spectrum
-                    )
-                except ValueError:  # a flat record (calm water): keep the last resistance
-                    pass
-                else:
-                    self.estimates.append((hs, tp))
-                    self._resistance[i] = self.table.resistance(hs, tp)
-            r = min(max(self._resistance[i], self.resistance_range[0]), self.resistance_range[1])
-            actions.append(resistance_to_action(r, *self.resistance_range))
-        return _actions(actions, single), state
+        record = (*memory.record, float(observation[self.eta_index]))[-self.window :]
+        steps = memory.steps + 1
+        resistance, estimates = memory.resistance, memory.estimates
+        if len(record) >= self.min_window and steps % self.update_every == 0:
+            try:
+                hs, tp = estimate_sea_state(np.array(record), self.ctrl_dt, spectrum=self.spectrum)
+            except ValueError:  # a flat record (calm water): keep the last resistance
+                pass
+            else:
+                estimates = (*estimates, (hs, tp))
+                r_min, r_max = self.resistance_range
+                resistance = min(max(self.table.resistance(hs, tp), r_min), r_max)
+        action = checked_action("resistance", resistance, self.resistance_range)
+        return action, EstimatorMemory(record, steps, resistance, estimates)
 
 
-class SwitchingLoadAgent:
+class SwitchingLoadAgent(BatchPredictor[float | None]):
     """Wave-by-wave heuristic: one resistance while the buoy speeds up, another as it slows.
 
-    The sign of ``v a`` (velocity times acceleration, from two successive velocity
-    samples) says whether the buoy's kinetic energy grows; a low resistance (strong
-    electrical damping) in one phase and a high one in the other is the simplest
-    phase-aware policy, and a physical benchmark for what an RL policy might learn.
+    The sign of ``v a`` (velocity times acceleration, from the newest velocity sample of
+    two successive observations) says whether the buoy's kinetic energy grows; a low
+    resistance (strong electrical damping) in one phase and a high one in the other is
+    the simplest phase-aware policy, and a physical benchmark for what an RL policy
+    might learn. The first observation of an episode counts as decelerating.
 
     Parameters
     ----------
@@ -314,65 +405,40 @@ class SwitchingLoadAgent:
         Resistance while ``v a > 0`` [ohm].
     r_decelerating : float
         Resistance while ``v a <= 0`` [ohm].
-    resistance_range : (float, float)
-        The env's ``(R_min, R_max)`` [ohm].
-    velocity_index : int
-        Position of the velocity in the observation.
+    env_config : EnvConfig, optional
+        The env; it must observe ``"velocity"``. Default ``EnvConfig()``.
     """
 
     def __init__(
         self,
         r_accelerating: float,
         r_decelerating: float,
-        resistance_range: tuple[float, float] = (0.5, 50.0),
-        velocity_index: int = 1,
+        env_config: EnvConfig | None = None,
     ) -> None:
+        self.env_config = cfg = _env_config(env_config, "SwitchingLoadAgent")
+        self.velocity_index = _observed_index(cfg, "velocity", "SwitchingLoadAgent")
+        self._actions = (
+            checked_action("r_decelerating", r_decelerating, cfg.resistance_range),
+            checked_action("r_accelerating", r_accelerating, cfg.resistance_range),
+        )
         self.r_accelerating = float(r_accelerating)
         self.r_decelerating = float(r_decelerating)
-        self._actions = (
-            resistance_to_action(self.r_decelerating, *resistance_range),
-            resistance_to_action(self.r_accelerating, *resistance_range),
-        )
-        self.velocity_index = int(velocity_index)
-        self._previous: list[float | None] = []
 
-    def predict(
-        self,
-        observation: Observation,
-        state: Any = None,
-        episode_start: NDArray[np.bool_] | None = None,
-        deterministic: bool = True,
-    ) -> tuple[NDArray[np.float32], Any]:
+    def initial_memory(self) -> float | None:
+        """No previous velocity."""
+        return None
+
+    def act(
+        self, observation: NDArray[np.float64], memory: float | None
+    ) -> tuple[float, float | None]:
         """Low or high resistance by the sign of velocity times acceleration."""
-        obs, single = _batch(observation)
-        while len(self._previous) < obs.shape[0]:
-            self._previous.append(None)
-        actions = []
-        for i, row in enumerate(obs):
-            if episode_start is not None and bool(np.asarray(episode_start).reshape(-1)[i]):
-                self._previous[i] = None
-            v = float(row[self.velocity_index])
-            previous = self._previous[i]
-            accelerating = previous is not None and v * (v - previous) > 0.0
-            self._previous[i] = v
-            actions.append(self._actions[int(accelerating)])
-        return _actions(actions, single), state
-
-
-def _episode_energy(env: WaveToWireEnv, agent: Any, seed: int) -> float:
-    obs, _ = env.reset(seed=seed)
-    energy = 0.0
-    start = np.array([True])
-    for _ in range(round(env.episode_duration / env.ctrl_dt)):
-        action, _ = agent.predict(obs, episode_start=start)
-        start = np.array([False])
-        obs, _, _, _, info = env.step(action)
-        energy += info["load_energy"]
-    return energy
+        v = float(observation[self.velocity_index])
+        accelerating = memory is not None and v * (v - memory) > 0.0
+        return self._actions[int(accelerating)], v
 
 
 def tune_switching_agent(
-    make_env: Callable[[], WaveToWireEnv],
+    env_config: EnvConfig | Callable[[], WaveToWireEnv],
     seeds: Sequence[int] = (0,),
     rounds: int = 2,
     tol: float = 0.05,
@@ -381,22 +447,43 @@ def tune_switching_agent(
 
     Coordinate search: the same coarse-grid-plus-golden-section search as the constant
     load, on ``log R`` of one resistance at a time with the other held, for ``rounds``
-    rounds; the objective is the mean load energy of full episodes on ``seeds`` (common
-    random numbers).
+    rounds, starting from the geometric middle of the resistance range; the objective
+    is the mean load power of full episodes on ``seeds`` (common random numbers), from
+    :func:`wec_gym.evaluation.evaluate`.
+
+    Parameters
+    ----------
+    env_config : EnvConfig or callable
+        The env, or a function returning a :class:`~wec_gym.envs.WaveToWireEnv` (its
+        ``env_config`` is used).
+    seeds : sequence of int
+        Wave seeds of the episodes.
+    rounds : int
+        Passes over the two resistances, at least 1.
+    tol : float
+        Relative tolerance on each resistance: the final bracket spans a factor
+        ``1 + tol`` [-].
 
     Returns
     -------
-    (SwitchingLoadAgent, list of (R_accelerating, R_decelerating, mean power [W]))
+    (SwitchingLoadAgent, list of (R_accelerating [ohm], R_decelerating [ohm], mean power [W]))
     """
-    env = make_env()
-    lo, hi = math.log(env.r_min), math.log(env.r_max)
-    params = [math.log(math.sqrt(env.r_min * env.r_max))] * 2
+    if not isinstance(env_config, (EnvConfig, dict)) and callable(env_config):
+        env_config = env_config().unwrapped.env_config  # type: ignore[attr-defined]
+    cfg = _env_config(env_config, "tune_switching_agent")
+    if isinstance(rounds, bool) or not isinstance(rounds, int) or rounds < 1:
+        raise ValueError(f"rounds must be an integer >= 1; got {rounds!r}")
+    if not (math.isfinite(tol) and tol > 0.0):
+        raise ValueError(f"tol must be a relative tolerance > 0; got {tol!r}")
+    _observed_index(cfg, "velocity", "tune_switching_agent")
+    r_min, r_max = cfg.resistance_range
+    lo, hi = math.log(r_min), math.log(r_max)
+    params = [math.log(math.sqrt(r_min * r_max))] * 2
     history: list[tuple[float, float, float]] = []
-    episode = env.episode_duration
 
     def mean_power(r_acc: float, r_dec: float) -> float:
-        agent = SwitchingLoadAgent(r_acc, r_dec, (env.r_min, env.r_max))
-        power = float(np.mean([_episode_energy(env, agent, s) for s in seeds])) / episode
+        agent = SwitchingLoadAgent(r_acc, r_dec, cfg)
+        power = float(np.mean(evaluate(agent, cfg, seeds).mean_load_power))
         history.append((r_acc, r_dec, power))
         return power
 
@@ -409,6 +496,4 @@ def tune_switching_agent(
                 return mean_power(math.exp(trial[0]), math.exp(trial[1]))
 
             params[k] = golden_section_maximum(objective, lo, hi, math.log1p(tol), n_grid=5).x
-    return SwitchingLoadAgent(
-        math.exp(params[0]), math.exp(params[1]), (env.r_min, env.r_max)
-    ), history
+    return SwitchingLoadAgent(math.exp(params[0]), math.exp(params[1]), cfg), history

@@ -1,7 +1,8 @@
 """wec-gym: a validated wave-to-wire model of a point-absorber wave energy converter."""
 
 from . import envs  # registers wec_gym/WaveToWire-v0
-from .envs import SeaState, SeaStateDistribution, WaveToWireEnv
+from .envs import EnvConfig, ObservationLayout, SeaState, SeaStateDistribution, WaveToWireEnv
+from .evaluation import EvaluationResult, Predictor, evaluate
 from .optimize import LoadOptimum, optimize_load, sweep_sea_states
 from .physics import (
     ACResistiveLoad,
@@ -34,6 +35,8 @@ __all__ = [
     "BatteryLoad",
     "BuoyConfig",
     "DiodeBridge",
+    "EnvConfig",
+    "EvaluationResult",
     "ExtraForce",
     "GeneratorPTO",
     "HydroData",
@@ -41,6 +44,8 @@ __all__ = [
     "LinearDamperPTO",
     "LinearGenerator",
     "LoadOptimum",
+    "ObservationLayout",
+    "Predictor",
     "PrescribedMotion",
     "RCLoad",
     "RadiationConfig",
@@ -56,6 +61,7 @@ __all__ = [
     "WaveToWireEnv",
     "__version__",
     "envs",
+    "evaluate",
     "optimize_load",
     "simulate",
     "sweep_sea_states",
