@@ -190,11 +190,11 @@ def test_sweep_writes_results_and_resumes(paper_config, tmp_path):
     assert np.all(ds["P_opt"].values > 0)
     assert np.all((ds["efficiency"].values > 0) & (ds["efficiency"].values < 1))
     journal = out.with_name("sweep.nc.jsonl")
-    assert len(journal.read_text().splitlines()) == 2
+    assert len(journal.read_text().splitlines()) == 3  # the settings header and 2 rows
     # drop one finished sea state from the journal: a rerun computes only that one
-    journal.write_text(journal.read_text().splitlines()[0] + "\n")
+    journal.write_text("\n".join(journal.read_text().splitlines()[:2]) + "\n")
     again = sweep_sea_states(paper_config, **kwargs)
-    assert len(journal.read_text().splitlines()) == 2
+    assert len(journal.read_text().splitlines()) == 3
     np.testing.assert_allclose(again["R_opt"].values, ds["R_opt"].values)
     with xr.open_dataset(out) as saved:
         np.testing.assert_allclose(saved["P_opt"].values, ds["P_opt"].values)
