@@ -389,7 +389,8 @@ BAD_ARGUMENTS = [
     (T, dict(duration="100"), r"duration must be a real number .*; got '100'"),
     (T, dict(output=3), r"output must be a file path .*; got 3"),
     (V, dict(dt=0.5), r"dt must be a time step in \[1e-5, 0.1\] s; got 0.5"),
-    (V, dict(tol=1.5), r"tol must be a relative tolerance in \(0, 1\); got 1.5"),
+    (V, dict(tol=1.5), r"tol must be a relative tolerance in \[1e-06, 1\).*got 1.5"),
+    (V, dict(tol=1e-12), r"tol must be a relative tolerance in \[1e-06, 1\).*got 1e-12"),
     (V, dict(bounds=(5.0, 1.0)), r"bounds must satisfy 0 < R_min < R_max"),
     (V, dict(spectrum="white"), r"spectrum must be one of"),
 ]

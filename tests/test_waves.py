@@ -269,3 +269,26 @@ def test_irregular_wave_power_is_the_mean_of_its_realisations():
 def test_wave_power_rejects_a_bad_density():
     with pytest.raises(ValueError, match="rho"):
         wave_power(RegularWave(0.4, 0.8), 20.0, rho=0.0)
+
+
+# ---------------------------------------------------------------------- physical limits
+def test_breaking_limit_is_the_boundary():
+    """A regular wave just below Miche's deep-water limit is accepted, just above refused."""
+    omega = 0.8
+    h_max = 0.142 * 2 * np.pi * 9.81 / omega**2
+    RegularWave(amplitude=0.999 * h_max / 2, omega=omega)
+    with pytest.raises(ValueError, match="steeper than a wave can be"):
+        RegularWave(amplitude=1.001 * h_max / 2, omega=omega)
+
+
+@pytest.mark.parametrize("name", ["pierson-moskowitz", "jonswap", "bretschneider"])
+def test_energy_band_holds_the_stated_fraction(name):
+    """The 99 % band by quadrature of the spectrum (1e-4), and the default band holds more."""
+    wave = IrregularWave(Hs=1.5, Tp=7.0, spectrum=name)
+    lo, hi = wave.energy_band(0.99)
+    w = np.linspace(0.05, 40.0, 400_000)
+    s = wave.spectral_density(w)
+    inside = (w >= lo) & (w <= hi)
+    m0 = np.trapezoid(s, w)
+    assert np.trapezoid(s[inside], w[inside]) / m0 == pytest.approx(0.99, abs=1e-4)
+    assert wave.energy_fraction(*wave.band) >= 0.99

@@ -10,28 +10,96 @@ extra, imported only when the command runs).
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 __all__ = ["main"]
 
+#: Integration step of ``optimize`` and ``sweep`` [s] (optimize_load's default).
+OPTIMIZE_DT = 1e-3
+#: Smallest relative tolerance on R accepted: well within the search's evaluation limit.
+MIN_TOLERANCE = 1e-6
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number; got {text!r}") from None
+
 
 def _positive(text: str) -> float:
-    value = float(text)
+    value = _number(text)
     if not (np.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0; got {text}")
     return value
 
 
 def _non_negative(text: str) -> float:
-    value = float(text)
+    value = _number(text)
     if not (np.isfinite(value) and value >= 0):
         raise argparse.ArgumentTypeError(f"must be a finite number >= 0; got {text}")
     return value
+
+
+def _tolerance(text: str) -> float:
+    value = _number(text)
+    if not (np.isfinite(value) and MIN_TOLERANCE <= value < 1):
+        raise argparse.ArgumentTypeError(
+            f"must be a relative tolerance in [{MIN_TOLERANCE:g}, 1); got {text}"
+        )
+    return value
+
+
+def _integer(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer; got {text!r}") from None
+
+
+def _seed(text: str) -> int:
+    value = _integer(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a seed, an integer >= 0; got {text}")
+    return value
+
+
+def _workers(text: str) -> int:
+    value = _integer(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a number of processes >= 1; got {text}")
+    return value
+
+
+class _Store(argparse.Action):
+    """argparse's ``store``, remembering which options were given (``args.given``)."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.given = getattr(namespace, "given", frozenset()) | {self.dest}
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose plain options record that they were given."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _Store)
+        self.register("action", "store", _Store)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -39,7 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .physics.constants import DEFAULT_RESISTANCE_RANGE
     from .physics.waves import SPECTRA
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="wec-gym", description="Wave-to-wire model of a point-absorber wave energy converter."
     )
     sub = parser.add_subparsers(dest="command", required=True)
@@ -54,7 +122,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--dt", type=_positive, default=1e-3, help="time step [s]")
     run.add_argument("--record-dt", type=_positive, default=0.01, help="output sample spacing [s]")
     run.add_argument("--t-start", type=_non_negative, default=None,
-                     help="start of the averaging window [s] (default: a third of the run)")  # fmt: skip
+                     help="start of the averaging window [s] (default: a third of the run, "
+                     "and not before the wave's ramp of two peak periods ends)")  # fmt: skip
     _add_load_arguments(sim)
     pto = sim.add_argument_group("power take-off")
     pto.add_argument("--pto", choices=["generator", "damper"], default="generator",
@@ -76,12 +145,13 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument(
         "--duration", type=_positive, default=600.0, help="simulated time per evaluation [s]"
     )
-    opt.add_argument("--seeds", type=int, nargs="+", default=[1], help="wave seeds averaged over")
+    opt.add_argument("--seeds", type=_seed, nargs="+", default=[1],
+                     help="wave seeds averaged over (irregular waves)")  # fmt: skip
     opt.add_argument("--r-min", type=_positive, default=DEFAULT_RESISTANCE_RANGE[0],
                      help="lowest resistance [ohm]")  # fmt: skip
     opt.add_argument("--r-max", type=_positive, default=DEFAULT_RESISTANCE_RANGE[1],
                      help="highest resistance [ohm]")  # fmt: skip
-    opt.add_argument("--tol", type=_positive, default=0.01, help="relative tolerance on R [-]")
+    opt.add_argument("--tol", type=_tolerance, default=0.01, help="relative tolerance on R [-]")
     opt.add_argument("--plot", type=Path, default=None, help="PNG of the search history")
 
     swp = sub.add_parser(
@@ -95,13 +165,15 @@ def build_parser() -> argparse.ArgumentParser:
                      help="peak periods [s]")  # fmt: skip
     swp.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
     _add_load_arguments(swp, with_resistance=False)
-    swp.add_argument("--seeds", type=int, nargs="+", default=[0], help="wave seeds per sea state")
+    swp.add_argument(
+        "--seeds", type=_seed, nargs="+", default=[0], help="wave seeds per sea state"
+    )
     swp.add_argument(
         "--duration", type=_positive, default=600.0, help="simulated time per evaluation [s]"
     )
-    swp.add_argument("--tol", type=_positive, default=0.02, help="relative tolerance on R [-]")
+    swp.add_argument("--tol", type=_tolerance, default=0.02, help="relative tolerance on R [-]")
     swp.add_argument(
-        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+        "--workers", type=_workers, default=None, help="worker processes (default: all cores)"
     )
     swp.add_argument(
         "--output",
@@ -141,12 +213,12 @@ def _add_bem_parser(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     bem.add_argument("--output", required=True, type=Path, help="output netCDF file")
-    bem.add_argument("--diameter", type=float, default=4.0, help="diameter [m]")
-    bem.add_argument("--draft", type=float, default=0.5, help="draft [m]")
-    bem.add_argument("--depth", type=float, default=20.0,
+    bem.add_argument("--diameter", type=_number, default=4.0, help="diameter [m]")
+    bem.add_argument("--draft", type=_number, default=0.5, help="draft [m]")
+    bem.add_argument("--depth", type=_number, default=20.0,
                      help="water depth [m] ('inf' for deep water)")  # fmt: skip
-    bem.add_argument("--rho", type=float, default=RHO, help="water density [kg/m^3]")
-    bem.add_argument("--g", type=float, default=G, help="gravity [m/s^2]")
+    bem.add_argument("--rho", type=_number, default=RHO, help="water density [kg/m^3]")
+    bem.add_argument("--g", type=_number, default=G, help="gravity [m/s^2]")
     bem.add_argument("--resolution", default="fine", choices=sorted(RESOLUTIONS),
                      help="mesh preset")  # fmt: skip
     bem.add_argument("--omega-min", type=_positive, default=0.05, help="first frequency [rad/s]")
@@ -170,7 +242,7 @@ def _add_sea_state_arguments(parser: argparse.ArgumentParser) -> None:
     wave.add_argument("--tp", type=_positive, default=2 * np.pi / 0.8, help="peak period [s]")
     wave.add_argument("--spectrum", choices=SPECTRA, default="pierson-moskowitz")
     wave.add_argument("--gamma", type=_positive, default=3.3, help="JONSWAP peak enhancement [-]")
-    wave.add_argument("--seed", type=int, default=1, help="seed of the wave phases")
+    wave.add_argument("--seed", type=_seed, default=1, help="seed of the wave phases (irregular)")
 
 
 def _add_load_arguments(parser: argparse.ArgumentParser, with_resistance: bool = True) -> None:
@@ -190,7 +262,81 @@ def _add_load_arguments(parser: argparse.ArgumentParser, with_resistance: bool =
                          help="connection of the AC load")  # fmt: skip
 
 
-def _wave(args: argparse.Namespace):
+def _flag(dest: str) -> str:
+    return "--" + dest.replace("_", "-")
+
+
+def _refuse_ignored(args: argparse.Namespace, dests: Sequence[str], reason: str) -> None:
+    """ValueError if one of the options ``dests`` was given although it would be ignored."""
+    given: frozenset[str] = getattr(args, "given", frozenset())
+    for dest in dests:
+        if dest in given:
+            raise ValueError(f"{_flag(dest)} would be ignored: {reason}")
+
+
+def _check_sea_state_flags(args: argparse.Namespace) -> None:
+    if args.wave == "regular":
+        _refuse_ignored(args, ("hs", "tp", "spectrum", "gamma", "seed"),
+                        "it sets the irregular sea and this run has --wave regular "
+                        "(add --wave irregular)")  # fmt: skip
+        return
+    _refuse_ignored(args, ("height", "omega"),
+                    "it sets the regular wave and this run has --wave irregular")  # fmt: skip
+    if args.spectrum != "jonswap":
+        _refuse_ignored(args, ("gamma",),
+                        f"it sets the JONSWAP peak and this run has --spectrum {args.spectrum}")  # fmt: skip
+
+
+def _check_load_flags(args: argparse.Namespace) -> None:
+    load = args.load
+    if load not in ("B", "C"):
+        _refuse_ignored(args, ("capacitance",),
+                        f"--load {load} has no capacitor (only --load B and C have one)")  # fmt: skip
+    if load != "C":
+        _refuse_ignored(args, ("source_voltage",),
+                        f"--load {load} has no source (only --load C has one)")  # fmt: skip
+    if load != "ac":
+        _refuse_ignored(args, ("connection",),
+                        f"--load {load} is a DC load (only --load ac has a connection)")  # fmt: skip
+
+
+def _plot_formats() -> set[str]:
+    from matplotlib.figure import Figure
+
+    return {f".{name}" for name in Figure().canvas.get_supported_filetypes()}
+
+
+def _check_writable(flag: str, path: Path, suffixes: Sequence[str] | None = None) -> None:
+    """ValueError unless ``path`` can be written (its missing folders created) [before a run].
+
+    ``suffixes`` lists the file endings allowed; ``None`` for a folder.
+    """
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise ValueError(f"{flag} must end in {', '.join(sorted(suffixes))}; got {str(path)!r}")
+    if suffixes is not None and path.is_dir():
+        raise ValueError(f"{flag} must be a file, not the folder {str(path)!r}")
+    if suffixes is None and path.exists() and not path.is_dir():
+        raise ValueError(f"{flag} must be a folder; {str(path)!r} is a file")
+    folder = path.parent if suffixes is not None else path
+    existing = folder.absolute()
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ValueError(f"{flag} {str(path)!r} cannot be created: {str(existing)!r} is a file")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"{flag} {str(path)!r} cannot be written: no permission in {str(existing)!r}"
+        )
+    if suffixes is not None and path.exists() and not os.access(path, os.W_OK):
+        raise ValueError(f"{flag} {str(path)!r} cannot be written: the file is read-only")
+
+
+def _check_plot(flag: str, path: Path | None) -> None:
+    if path is not None:
+        _check_writable(flag, path, sorted(_plot_formats()))
+
+
+def _wave(args: argparse.Namespace) -> tuple[Any, str]:
     from .physics.waves import IrregularWave, RegularWave
 
     if args.wave == "regular":
@@ -203,6 +349,30 @@ def _wave(args: argparse.Namespace):
     return wave, f"{args.spectrum} sea Hs = {args.hs:g} m, Tp = {args.tp:.3g} s, seed {args.seed}"
 
 
+def _check_wave_fits(wave: Any, config: Any) -> None:
+    """The wave must exist in the buoy's water depth and lie inside its hydrodynamic data."""
+    from .envs.sea_states import SeaState
+    from .physics.waves import IrregularWave
+
+    wave.check_depth(config.buoy.water_depth)
+    if isinstance(wave, IrregularWave):
+        SeaState(wave.Hs, wave.Tp, wave.spectrum, wave.gamma).check_frequency_range(config.hydro)
+    else:
+        config.hydro.excitation_at(np.array([wave.omega]))  # names omega and the range
+
+
+def _check_averaging(
+    duration: float, first: float, record_dt: float, what: str, hint: str = ""
+) -> None:
+    """``duration`` must leave one record interval after the averaging start ``first``."""
+    last = math.floor(duration / record_dt + 1e-9) * record_dt
+    if first + record_dt > last + 1e-9:
+        raise ValueError(
+            f"--duration = {duration:g} s is too short: {what} and needs one {record_dt:g} s "
+            f"record after that; give --duration >= {first + record_dt:g} s{hint}"
+        )
+
+
 def _load(args: argparse.Namespace, resistance: float):
     from .physics.circuit import ACResistiveLoad, dc_load
 
@@ -211,15 +381,38 @@ def _load(args: argparse.Namespace, resistance: float):
     return dc_load(args.load, resistance, args.capacitance, args.source_voltage)
 
 
+def _distinct(flag: str, values: Sequence[float]) -> None:
+    if len(set(values)) != len(values):
+        raise ValueError(
+            f"{flag} values must be distinct; got {' '.join(f'{v:g}' for v in values)}"
+        )
+
+
 def _optimize(args: argparse.Namespace) -> int:
     from .optimize import optimize_load, plot_history
+    from .physics.checks import steps_per_interval
     from .physics.config import WECConfig
 
+    _check_sea_state_flags(args)
+    _check_load_flags(args)
+    _refuse_ignored(args, ("seed",), "optimize averages over the seeds of --seeds")
+    if args.wave == "regular":
+        _refuse_ignored(args, ("seeds",), "a regular wave has no random phases")
+    _distinct("--seeds", args.seeds)
+    if not args.r_min < args.r_max:
+        raise ValueError(f"--r-max must be > --r-min = {args.r_min:g} ohm; got {args.r_max:g} ohm")
+    _check_plot("--plot", args.plot)
     wave, label = _wave(args)
     config = WECConfig.paper().with_load(_load(args, resistance=1.0))
+    _check_wave_fits(wave, config)
+    steps_per_interval("duration", args.duration, "dt", OPTIMIZE_DT)
+    first = max(args.duration / 5.0, 4.0 * wave.peak_period)  # optimize_load's t_start
+    _check_averaging(args.duration, first, 0.1,
+                     f"the power is averaged from max(duration / 5, 4 peak periods = "
+                     f"{4.0 * wave.peak_period:g} s)")  # fmt: skip
     started = time.perf_counter()
     opt = optimize_load(config, wave, args.duration, bounds=(args.r_min, args.r_max), tol=args.tol,
-                        seeds=args.seeds)  # fmt: skip
+                        seeds=args.seeds if args.wave == "irregular" else None)  # fmt: skip
     elapsed = time.perf_counter() - started
     print(f"{label}; load {args.load}")
     print(f"optimal resistance R = {opt.R:.4g} ohm: mean load power {opt.power / 1e3:.3f} kW, "
@@ -227,21 +420,43 @@ def _optimize(args: argparse.Namespace) -> int:
     print(f"{opt.n_simulations} simulations of {args.duration:g} s in {elapsed:.1f} s"
           + ("" if opt.unimodal else "; WARNING: the power curve has more than one maximum"))  # fmt: skip
     if args.plot is not None:
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
         plot_history(opt, args.plot, title=f"{label}: R_opt = {opt.R:.3g} ohm")
         print(f"history figure written to {args.plot}")
     return 0
 
 
 def _sweep(args: argparse.Namespace) -> int:
+    from .envs.sea_states import SeaState
     from .optimize import plot_sweep, sweep_sea_states
+    from .physics.checks import steps_per_interval
     from .physics.config import WECConfig
 
+    _check_load_flags(args)
+    _distinct("--hs", args.hs)
+    _distinct("--tp", args.tp)
+    _distinct("--seeds", args.seeds)
+    _check_writable("--output", args.output, [".nc"])
+    _check_writable("--output", Path(f"{args.output}.jsonl"), [".jsonl"])
+    plot = args.plot or args.output.with_suffix(".png")
+    _check_plot("--plot", plot)
     config = WECConfig.paper().with_load(_load(args, resistance=1.0))
+    for hs in args.hs:  # every sea state of the grid, before any is run
+        for tp in args.tp:
+            sea = SeaState(hs, tp, args.spectrum)
+            sea.check_frequency_range(config.hydro)
+            sea.check_depth(config.buoy.water_depth)
+    steps_per_interval("duration", args.duration, "dt", OPTIMIZE_DT)
+    longest = max(args.tp)
+    first = max(args.duration / 5.0, 4.0 * longest)
+    _check_averaging(args.duration, first, 0.1,
+                     f"the power is averaged from max(duration / 5, 4 peak periods = "
+                     f"{4.0 * longest:g} s at Tp = {longest:g} s)")  # fmt: skip
     args.output.parent.mkdir(parents=True, exist_ok=True)
     ds = sweep_sea_states(config, args.hs, args.tp, args.spectrum, args.seeds, args.duration,
                           tol=args.tol, output=args.output, workers=args.workers,
                           progress=not args.no_progress)  # fmt: skip
-    plot = args.plot or args.output.with_suffix(".png")
+    plot.parent.mkdir(parents=True, exist_ok=True)
     plot_sweep(ds, plot)
     print(
         f"sweep of {ds.sizes['Hs'] * ds.sizes['Tp']} sea states written to {args.output}; heat map {plot}"
@@ -250,9 +465,20 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    from .physics.checks import require_time_step, steps_per_interval
     from .physics.config import LinearDamperPTO, WECConfig
     from .physics.simulator import simulate
 
+    _check_sea_state_flags(args)
+    electrical = ("load", "resistance", "capacitance", "source_voltage", "connection")
+    if args.pto == "damper":
+        _refuse_ignored(args, electrical, "--pto damper has no electrical load")
+    else:
+        _refuse_ignored(args, ("damping",), "it sets the linear damper (add --pto damper)")
+        _check_load_flags(args)
+    if args.output is not None:
+        _check_writable("--output", args.output, [".nc", ".csv"])
+    _check_plot("--plot", args.plot)
     wave, label = _wave(args)
     config = WECConfig.paper()
     if args.pto == "damper":
@@ -262,6 +488,23 @@ def _simulate(args: argparse.Namespace) -> int:
         load = _load(args, args.resistance)
         config = config.with_load(load)
         pto_label = f"generator with {load}"
+    _check_wave_fits(wave, config)
+    require_time_step("dt", args.dt)
+    steps_per_interval("record_dt", args.record_dt, "dt", args.dt)
+    steps_per_interval("duration", args.duration, "record_dt", args.record_dt)
+    ramp = 2.0 * wave.peak_period  # the simulator's default ramp
+    if args.t_start is None:
+        t_start = max(args.duration / 3, ramp)
+        _check_averaging(args.duration, t_start, args.record_dt,
+                         f"the power is averaged from the end of the wave's start-up ramp of "
+                         f"two peak periods ({ramp:g} s)", " or an explicit --t-start")  # fmt: skip
+    else:
+        t_start = args.t_start
+        if t_start + args.record_dt > args.duration + 1e-9:
+            raise ValueError(
+                f"--t-start must be in [0, {args.duration - args.record_dt:g}] s (the duration "
+                f"less one record interval); got {t_start:g}"
+            )
     started = time.perf_counter()
     result = simulate(
         config,
@@ -272,7 +515,6 @@ def _simulate(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
     )
     elapsed = time.perf_counter() - started
-    t_start = args.duration / 3 if args.t_start is None else args.t_start
     ledger = result.energy_ledger(t_start=t_start)
     print(f"{label}; {pto_label}")
     print(f"simulated {args.duration:g} s at dt = {args.dt:g} s in {elapsed:.2f} s "
@@ -288,10 +530,12 @@ def _simulate(args: argparse.Namespace) -> int:
           f"energy ledger residual {ledger['residual']:.3e} J "
           f"({abs(ledger['residual']) / max(abs(ledger['pto_work']), 1e-300):.1e} of PTO work)")  # fmt: skip
     if args.output is not None:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
         print(f"time series written to {result.save(args.output)}")
     if args.plot is not None:
         from .plotting import plot_time_series
 
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
         plot_time_series(result, args.plot, title=label)
         print(f"plot written to {args.plot}")
     return 0
@@ -305,7 +549,15 @@ def _bem(args: argparse.Namespace) -> int:
         raise ValueError(
             f"omega_max must be >= omega_min = {args.omega_min:g} rad/s; got {args.omega_max:g}"
         )
-    n = round((args.omega_max - args.omega_min) / args.omega_step) + 1
+    span = (args.omega_max - args.omega_min) / args.omega_step
+    if abs(span - round(span)) > 1e-6:
+        raise ValueError(
+            f"--omega-max - --omega-min = {args.omega_max - args.omega_min:g} rad/s must be a "
+            f"whole multiple of --omega-step = {args.omega_step:g} rad/s (the grid is not "
+            "rounded)"
+        )
+    _check_writable("--output", args.output, [".nc"])
+    n = round(span) + 1
     omega = np.round(args.omega_min + args.omega_step * np.arange(n), 10)
     try:
         ds = compute_cylinder_hydrodynamics(
@@ -332,30 +584,57 @@ def _bem(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``wec-gym`` console script."""
-    args = build_parser().parse_args(argv)
-    try:
-        if args.command == "simulate":
-            return _simulate(args)
-        if args.command == "optimize":
-            return _optimize(args)
-        if args.command == "sweep":
-            return _sweep(args)
-        if args.command == "bem":
-            return _bem(args)
-        if args.command == "reproduce":
-            from .reproduction import reproduce_seed_study
+def _reproduce(args: argparse.Namespace) -> int:
+    from .physics.checks import steps_per_interval
+    from .reproduction import reproduce_seed_study
 
-            page = reproduce_seed_study(
-                args.output_dir, args.duration, args.irregular_duration, not args.no_progress
-            )
-            print(f"seed-study reproduction written to {page}")
-            return 0
+    _check_writable("--output-dir", args.output_dir)
+    # the page's runs record every 0.01 s (regular) and 0.005 s (irregular) and average
+    # the irregular run after its first 100 s
+    steps_per_interval("--duration", args.duration, "its record interval", 0.01)
+    steps_per_interval("--irregular-duration", args.irregular_duration,
+                       "its record interval", 0.005)  # fmt: skip
+    if not args.irregular_duration > 100.0 + 0.005:
+        raise ValueError(
+            "--irregular-duration must be > 100 s (the power is averaged after the first "
+            f"100 s); got {args.irregular_duration:g} s"
+        )
+    page = reproduce_seed_study(
+        args.output_dir, args.duration, args.irregular_duration, not args.no_progress
+    )
+    print(f"seed-study reproduction written to {page}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``wec-gym`` console script.
+
+    Bad options end the command before any computation with one line on stderr,
+    ``wec-gym: error: ...``, and exit status 2 (argparse's own errors add the usage).
+    """
+    args = build_parser().parse_args(argv)
+    commands = {
+        "simulate": _simulate,
+        "optimize": _optimize,
+        "sweep": _sweep,
+        "bem": _bem,
+        "reproduce": _reproduce,
+    }
+    try:
+        return commands[args.command](args)
     except ValueError as error:
         print(f"wec-gym: error: {error}", file=sys.stderr)
         return 2
-    return 1  # pragma: no cover - argparse rejects unknown commands
+    except OSError as error:
+        print(f"wec-gym: error: {error}", file=sys.stderr)
+        return 1
+    except FloatingPointError as error:
+        print(f"wec-gym: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        resume = " (run the same command again to resume)" if args.command == "sweep" else ""
+        print(f"wec-gym: interrupted{resume}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

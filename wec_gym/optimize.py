@@ -229,8 +229,12 @@ def optimize_load(
     -------
     LoadOptimum
     """
+    if not isinstance(config, WECConfig):
+        raise TypeError(f"config must be a WECConfig; got {type(config).__name__}")
     if not isinstance(config.pto, GeneratorPTO) or not hasattr(config.pto.load, "R"):
         raise ValueError("config.pto must be a GeneratorPTO with a load resistance")
+    if not isinstance(wave, Wave):
+        raise TypeError(f"wave must be a Wave (RegularWave, IrregularWave, ...); got {wave!r}")
     r_min, r_max = _search_interval(bounds, tol)
     if t_start is None:
         t_start = max(duration / 5.0, 4.0 * wave.peak_period)
@@ -266,6 +270,11 @@ def optimize_load(
     )
 
 
+#: Finest relative tolerance of the golden-section search on R: about 45 evaluations
+#: over the widest allowed bracket, inside its budget of 60.
+MIN_TOLERANCE = 1e-6
+
+
 def _search_interval(bounds: tuple[float, float], tol: float) -> tuple[float, float]:
     """``(R_min, R_max)`` [ohm] as floats; ValueError unless the bounds and ``tol`` fit."""
     try:
@@ -278,9 +287,14 @@ def _search_interval(bounds: tuple[float, float], tol: float) -> tuple[float, fl
     if not (np.isfinite(r_min) and np.isfinite(r_max) and 0 < r_min < r_max):
         raise ValueError(f"bounds must satisfy 0 < R_min < R_max < inf ohm; got {bounds!r}")
     if isinstance(tol, bool) or not (
-        isinstance(tol, (int, float, np.integer, np.floating)) and np.isfinite(tol) and 0 < tol < 1
+        isinstance(tol, (int, float, np.integer, np.floating))
+        and np.isfinite(tol)
+        and MIN_TOLERANCE <= tol < 1
     ):
-        raise ValueError(f"tol must be a relative tolerance in (0, 1); got {tol!r}")
+        raise ValueError(
+            f"tol must be a relative tolerance in [{MIN_TOLERANCE:g}, 1) (finer cannot be "
+            f"reached within the search's evaluation budget); got {tol!r}"
+        )
     return r_min, r_max
 
 
@@ -910,10 +924,15 @@ def sweep_sea_states(
     _check_sweep_config(config)
     hs_values = _sea_state_axis("Hs", Hs, "significant wave height", "m")
     tp_values = _sea_state_axis("Tp", Tp, "peak period", "s")
-    for h in hs_values:
-        IrregularWave(Hs=h, Tp=tp_values[0], spectrum=spectrum)  # type: ignore[arg-type]  # validates
-    for t in tp_values:
-        IrregularWave(Hs=hs_values[0], Tp=t, spectrum=spectrum)  # type: ignore[arg-type]
+    for h in hs_values:  # every sea state of the grid, before any is computed
+        for t in tp_values:
+            try:
+                wave = IrregularWave(Hs=h, Tp=t, spectrum=spectrum)  # type: ignore[arg-type]
+                wave.check_depth(config.buoy.water_depth)
+            except ValueError as error:
+                raise ValueError(
+                    f"sea state (Hs={h:g} m, Tp={t:g} s) of the grid: {error}"
+                ) from None
     seed_values = _seed_list(seeds)
     shortest = 4.0 * max(tp_values)
     if not _is_real(duration):

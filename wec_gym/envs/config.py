@@ -3,40 +3,34 @@
 from __future__ import annotations
 
 import dataclasses
-import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
-from ..physics.checks import require_time_step, steps_per_interval
+from ..physics.checks import (
+    require_in_range,
+    require_integer,
+    require_time_step,
+    steps_per_interval,
+)
 from ..physics.circuit import ACResistiveLoad
 from ..physics.config import GeneratorPTO, WECConfig
 from ..physics.constants import DEFAULT_RESISTANCE_RANGE
 from ..physics.serialization import from_dict, to_dict
-from .observations import DEFAULT_OBSERVATIONS, ObservationLayout
+from .observations import DEFAULT_OBSERVATIONS, OBSERVABLES, ObservationLayout
 from .sea_states import SeaState, SeaStateDistribution
 
 __all__ = ["EnvConfig"]
 
 
-def _number(name: str, value: Any, low: float, high: float, *, low_open: bool = False) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
-        raise TypeError(f"{name} must be a number; got {value!r}")
-    v = float(value)
-    ok = math.isfinite(v) and (v > low if low_open else v >= low) and v <= high
-    if not ok:
-        bracket = "(" if low_open else "["
-        raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
-    return v
+def _number(
+    name: str, value: Any, low: float, high: float, *, low_open: bool = False, unit: str = "s"
+) -> float:
+    return require_in_range(name, value, low, high, low_open=low_open, unit=unit)
 
 
 def _integer(name: str, value: Any, low: int, high: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
-    if not low <= value <= high:
-        raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
-    return int(value)
+    return require_integer(name, value, low, high)
 
 
 @dataclass(frozen=True)
@@ -51,11 +45,12 @@ class EnvConfig:
     ----------
     config : WECConfig
         The converter; its PTO must be a ``GeneratorPTO`` with a DC load. Default
-        ``WECConfig.paper()``.
+        ``WECConfig.paper()`` (``None`` is refused, not replaced).
     sea_state : SeaState or SeaStateDistribution
-        The sea, or a scatter drawn at every reset.
+        The sea, or a scatter drawn at every reset; every sea state must fit the
+        frequency range of ``config.hydro`` and the water depth of ``config.buoy``.
     ctrl_dt : float
-        Control interval, a whole multiple of ``sim_dt`` [s].
+        Control interval, a whole multiple of ``sim_dt`` (never rounded) [s].
     sim_dt : float
         Integration step [s].
     resistance_range : (float, float)
@@ -67,9 +62,11 @@ class EnvConfig:
     history : int
         Samples of each signal in the observation.
     warmup : float
-        Simulated time before the first observation [s].
+        Simulated time before the first observation, zero or a whole multiple of
+        ``sim_dt`` (never rounded), at most 3600 s [s].
     episode_duration : float
-        Time the wave is tabulated for at reset (it extends itself) [s].
+        Time the wave is tabulated for at reset (it extends itself), a whole multiple of
+        ``ctrl_dt``: ``episode_duration / ctrl_dt`` control steps [s].
     sea_state_drift : float
         Relative change of the wave amplitude per hour [1/h].
     n_components : int
@@ -91,23 +88,25 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        if self.config is None:
-            set_(self, "config", WECConfig.paper())
         if not isinstance(self.config, WECConfig):
-            raise TypeError(f"config must be a WECConfig; got {type(self.config).__name__}")
+            raise TypeError(
+                "config must be a WECConfig (default WECConfig.paper()); got "
+                f"{type(self.config).__name__}"
+            )
         pto = self.config.pto
         if not isinstance(pto, GeneratorPTO) or isinstance(pto.load, ACResistiveLoad):
             raise ValueError(
                 "config.pto must be a GeneratorPTO with a DC load (ResistiveLoad, RCLoad or "
                 f"BatteryLoad); got {pto!r}"
             )
-        if self.sea_state is None:
-            set_(self, "sea_state", SeaState())
         if not isinstance(self.sea_state, (SeaState, SeaStateDistribution)):
             raise TypeError(
-                "sea_state must be a SeaState or SeaStateDistribution; got "
-                f"{type(self.sea_state).__name__}"
+                "sea_state must be a SeaState or SeaStateDistribution (default SeaState()); "
+                f"got {type(self.sea_state).__name__}"
             )
+        # the waves must fit this converter's hydrodynamic data and water depth
+        self.sea_state.check_frequency_range(self.config.hydro)
+        self.sea_state.check_depth(self.config.buoy.water_depth)
         require_time_step("sim_dt", self.sim_dt)
         set_(self, "sim_dt", _number("sim_dt", self.sim_dt, 1e-5, 0.1))
         set_(self, "ctrl_dt", _number("ctrl_dt", self.ctrl_dt, 0.0, 3600.0, low_open=True))
@@ -118,8 +117,8 @@ class EnvConfig:
             raise ValueError(
                 f"resistance_range must be (R_min, R_max) [ohm]; got {self.resistance_range!r}"
             ) from None
-        r_min = _number("resistance_range[0]", r_min, 0.0, 1e6, low_open=True)
-        r_max = _number("resistance_range[1]", r_max, 0.0, 1e6, low_open=True)
+        r_min = _number("resistance_range[0]", r_min, 0.0, 1e6, low_open=True, unit="ohm")
+        r_max = _number("resistance_range[1]", r_max, 0.0, 1e6, low_open=True, unit="ohm")
         if not r_min < r_max:
             raise ValueError(
                 "resistance_range must be (R_min, R_max) with 0 < R_min < R_max <= 1e6 ohm; "
@@ -129,21 +128,33 @@ class EnvConfig:
         set_(
             self,
             "reward_scale",
-            _number("reward_scale", self.reward_scale, 0.0, 1e6, low_open=True),
+            _number("reward_scale", self.reward_scale, 0.0, 1e6, low_open=True, unit="1/J"),
         )
+        names = self.observations
+        if not isinstance(names, str) and not (
+            isinstance(names, Iterable) and all(isinstance(n, str) for n in names)
+        ):
+            raise TypeError(
+                f"observations must be a name or a sequence of names from {sorted(OBSERVABLES)}; "
+                f"got {names!r}"
+            )
         layout = ObservationLayout(self.observations, self.history)
         set_(self, "observations", layout.names)
         set_(self, "history", int(layout.history))
         set_(self, "warmup", _number("warmup", self.warmup, 0.0, 3600.0))
+        steps_per_interval("warmup", self.warmup, "sim_dt", self.sim_dt, allow_zero=True)
         set_(
             self,
             "episode_duration",
             _number("episode_duration", self.episode_duration, self.ctrl_dt, 1e5),
         )
+        steps_per_interval("episode_duration", self.episode_duration, "ctrl_dt", self.ctrl_dt)
         set_(
             self,
             "sea_state_drift",
-            _number("sea_state_drift", self.sea_state_drift, -1.0, 10.0, low_open=True),
+            _number(
+                "sea_state_drift", self.sea_state_drift, -1.0, 10.0, low_open=True, unit="1/h"
+            ),
         )
         set_(self, "n_components", _integer("n_components", self.n_components, 10, 5000))
 

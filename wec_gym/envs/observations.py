@@ -81,11 +81,11 @@ class ObservationLayout:
                 f"{self.names!r}"
             )
         object.__setattr__(self, "names", names)
-        if (
-            isinstance(self.history, bool)
-            or not isinstance(self.history, (int, np.integer))
-            or not 1 <= self.history <= 1000
+        if isinstance(self.history, (bool, np.bool_)) or not isinstance(
+            self.history, (int, np.integer)
         ):
+            raise TypeError(f"history must be an integer in [1, 1000]; got {self.history!r}")
+        if not 1 <= self.history <= 1000:
             raise ValueError(f"history must be an integer in [1, 1000]; got {self.history!r}")
 
     @property

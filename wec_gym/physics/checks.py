@@ -1,16 +1,71 @@
-"""Validation of configuration values: errors that name the parameter and its range."""
+"""Validation of configuration values: errors that name the parameter, its value and range.
+
+The house rule: a bad value raises ``TypeError`` when it has the wrong type (a string, a
+bool or ``None`` where a number belongs) and ``ValueError`` when it is out of range; the
+message names the parameter, the value given and what is allowed. Nothing is rounded or
+clipped silently.
+"""
 
 from __future__ import annotations
 
+import math
+import numbers
+from typing import Any
+
 import numpy as np
 
-__all__ = ["require_in_range", "require_time_step", "steps_per_interval"]
+__all__ = [
+    "require_in_range",
+    "require_integer",
+    "require_number",
+    "require_seed",
+    "require_time_step",
+    "steps_per_interval",
+]
+
+
+def _unit(unit: str) -> str:
+    return f" {unit}" if unit else ""
+
+
+def require_number(name: str, value: Any, unit: str = "") -> float:
+    """``value`` as a float; TypeError unless it is a real number (bools are not numbers).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : object
+        The value to check: ``int``, ``float`` or a NumPy integer / floating scalar.
+    unit : str
+        Unit for the message, e.g. ``"m"``.
+
+    Returns
+    -------
+    float
+        ``float(value)`` (NaN and infinities pass here; ranges are checked elsewhere).
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(
+            f"{name} must be a real number{f' [{unit}]' if unit else ''}; got {value!r} "
+            f"of type {type(value).__name__}"
+        )
+    return float(value)
 
 
 def require_in_range(
-    name: str, value: float, low: float, high: float = np.inf, *, low_open: bool = True
-) -> None:
-    """Raise ValueError unless ``low < value <= high`` (``low <= value`` if not ``low_open``).
+    name: str,
+    value: Any,
+    low: float,
+    high: float = np.inf,
+    *,
+    low_open: bool = True,
+    unit: str = "",
+) -> float:
+    """``value`` as a float; ValueError unless ``low < value <= high`` and finite.
+
+    ``low <= value`` when ``low_open`` is false. TypeError (from :func:`require_number`)
+    when ``value`` is not a real number.
 
     Parameters
     ----------
@@ -22,26 +77,81 @@ def require_in_range(
         Allowed range.
     low_open : bool
         Whether ``low`` itself is excluded.
+    unit : str
+        Unit for the message.
+
+    Returns
+    -------
+    float
+        The checked value.
     """
-    ok = (
-        isinstance(value, (int, float, np.floating, np.integer))
-        and np.isfinite(value)
-        and (value > low if low_open else value >= low)
-        and value <= high
-    )
+    v = require_number(name, value, unit)
+    ok = math.isfinite(v) and (v > low if low_open else v >= low) and v <= high
     if not ok:
         bracket = "(" if low_open else "["
-        raise ValueError(f"{name} must be in {bracket}{low:g}, {high:g}]; got {value!r}")
+        raise ValueError(
+            f"{name} must be a finite value in {bracket}{low:g}, {high:g}]{_unit(unit)}; "
+            f"got {value!r}"
+        )
+    return v
 
 
-def require_time_step(name: str, dt: float) -> None:
-    """Raise ValueError unless ``dt`` is a usable integration step, 1e-5 to 0.1 s."""
-    if not (np.isfinite(dt) and 1e-5 <= dt <= 0.1):
+def require_integer(name: str, value: Any, low: int, high: int | None = None) -> int:
+    """``value`` as an int; TypeError unless it is an integer, ValueError unless in range.
+
+    Floats are refused even when whole (``10.0``), as are bools.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : int
+        The value to check.
+    low, high : int
+        Inclusive range; ``high=None`` for no upper limit.
+    """
+    span = f"[{low}, {high}]" if high is not None else f">= {low}"
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(
+            f"{name} must be an integer {span}; got {value!r} of type {type(value).__name__}"
+        )
+    number = int(value)
+    if number < low or (high is not None and number > high):
+        raise ValueError(f"{name} must be an integer {span}; got {value!r}")
+    return number
+
+
+def require_seed(name: str, seed: Any) -> Any:
+    """Check a random seed: ``None``, an integer >= 0, or a ``numpy.random.Generator``.
+
+    Returns the seed unchanged (a NumPy integer becomes an ``int``).
+    """
+    if seed is None or isinstance(seed, (np.random.Generator, np.random.SeedSequence)):
+        return seed
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
+        raise TypeError(
+            f"{name} must be None, an integer >= 0 or a numpy.random.Generator; got {seed!r} "
+            f"of type {type(seed).__name__}"
+        )
+    if seed < 0:
+        raise ValueError(f"{name} must be an integer >= 0; got {seed!r}")
+    return int(seed)
+
+
+def require_time_step(name: str, dt: Any) -> float:
+    """``dt`` as a float; ValueError unless it is a usable integration step, 1e-5 to 0.1 s."""
+    value = require_number(name, dt, "s")
+    if not (math.isfinite(value) and 1e-5 <= value <= 0.1):
         raise ValueError(f"{name} must be a time step in [1e-5, 0.1] s; got {dt!r}")
+    return value
 
 
-def steps_per_interval(name: str, interval: float, step_name: str, step: float) -> int:
+def steps_per_interval(
+    name: str, interval: Any, step_name: str, step: float, *, allow_zero: bool = False
+) -> int:
     """Number of steps of ``step`` in ``interval``; ValueError unless it is whole and >= 1.
+
+    The interval is never rounded: ``interval / step`` must be an integer to within 1e-9.
 
     Parameters
     ----------
@@ -49,10 +159,17 @@ def steps_per_interval(name: str, interval: float, step_name: str, step: float) 
         Parameter names for the message.
     interval, step : float
         The interval and the step [s].
+    allow_zero : bool
+        Whether an interval of zero steps is allowed.
     """
-    ratio = interval / step
-    if not (np.isfinite(ratio) and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
+    value = require_number(name, interval, "s")
+    step = require_number(step_name, step, "s")
+    ratio = value / step if step > 0 else math.nan
+    least = 0 if allow_zero else 1
+    if not (math.isfinite(ratio) and ratio >= least - 1e-9 and abs(ratio - round(ratio)) < 1e-9):
+        zero = "zero or " if allow_zero else ""
         raise ValueError(
-            f"{name} must be a whole multiple of {step_name} = {step:g} s; got {interval!r} s"
+            f"{name} must be {zero}a whole multiple of {step_name} = {step:g} s (it is "
+            f"never rounded); got {interval!r} s = {ratio:.6g} steps"
         )
     return round(ratio)

@@ -74,8 +74,8 @@ class DiodeBridge:
     on_resistance: float = 0.005
 
     def __post_init__(self) -> None:
-        _require("forward_voltage", self.forward_voltage, 0.0, 100.0, low_open=False)
-        _require("on_resistance", self.on_resistance, 0.0, 100.0, low_open=False)
+        _require("forward_voltage", self.forward_voltage, 0.0, 100.0, low_open=False, unit="V")
+        _require("on_resistance", self.on_resistance, 0.0, 100.0, low_open=False, unit="ohm")
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ class ResistiveLoad:
     R: float
 
     def __post_init__(self) -> None:
-        _require("R", self.R, 0.0, 1e6)
+        _require("R", self.R, 0.0, 1e6, unit="ohm")
 
     def kernel_parameters(self) -> LoadParameters:
         """The load as the kernels read it (the resistance is given per step)."""
@@ -114,8 +114,8 @@ class RCLoad:
     C: float
 
     def __post_init__(self) -> None:
-        _require("R", self.R, 0.0, 1e6)
-        _require("C", self.C, 0.0, 100.0)
+        _require("R", self.R, 0.0, 1e6, unit="ohm")
+        _require("C", self.C, 0.0, 100.0, unit="F")
 
     def kernel_parameters(self) -> LoadParameters:
         """The load as the kernels read it (the resistance is given per step)."""
@@ -145,9 +145,9 @@ class BatteryLoad:
     E: float
 
     def __post_init__(self) -> None:
-        _require("R", self.R, 0.0, 1e6)
-        _require("C", self.C, 0.0, 100.0)
-        _require("E", self.E, 0.0, 1e5, low_open=False)
+        _require("R", self.R, 0.0, 1e6, unit="ohm")
+        _require("C", self.C, 0.0, 100.0, unit="F")
+        _require("E", self.E, 0.0, 1e5, low_open=False, unit="V")
 
     def kernel_parameters(self) -> LoadParameters:
         """The load as the kernels read it (the resistance is given per step)."""
@@ -173,8 +173,8 @@ class ACResistiveLoad:
     connection: Literal["star", "delta"] = "delta"
 
     def __post_init__(self) -> None:
-        _require("R", self.R, 0.0, 1e6)
-        if self.connection not in ("star", "delta"):
+        _require("R", self.R, 0.0, 1e6, unit="ohm")
+        if not isinstance(self.connection, str) or self.connection not in ("star", "delta"):
             raise ValueError(f"connection must be 'star' or 'delta'; got {self.connection!r}")
 
     @property

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .checks import require_in_range as _require
+from .checks import require_integer
 from .circuit import ACResistiveLoad, BatteryLoad, DiodeBridge, RCLoad, ResistiveLoad
 from .constants import RHO, G
 from .generator import LinearGenerator, SeaCable
@@ -24,6 +25,13 @@ __all__ = [
     "RadiationConfig",
     "WECConfig",
 ]
+
+
+def _require_type(name: str, value: object, kind: type) -> None:
+    """TypeError unless ``value`` is a ``kind`` (``None`` is not replaced by a default)."""
+    if not isinstance(value, kind):
+        article = "an" if kind.__name__[0] in "AEIOU" else "a"
+        raise TypeError(f"{name} must be {article} {kind.__name__}; got {type(value).__name__}")
 
 
 @dataclass(frozen=True)
@@ -58,14 +66,14 @@ class BuoyConfig:
     mass: float | None = None
 
     def __post_init__(self) -> None:
-        _require("diameter", self.diameter, 0.0, 100.0)
-        _require("height", self.height, 0.0, 100.0)
-        _require("draft", self.draft, 0.0, self.height)
-        _require("water_depth", self.water_depth, self.draft, 1e4)
-        _require("rho", self.rho, 500.0, 2000.0)
-        _require("g", self.g, 0.0, 100.0)
+        _require("diameter", self.diameter, 0.0, 100.0, unit="m")
+        _require("height", self.height, 0.0, 100.0, unit="m")
+        _require("draft", self.draft, 0.0, float(self.height), unit="m (up to height)")
+        _require("water_depth", self.water_depth, float(self.draft), 1e4, unit="m (above draft)")
+        _require("rho", self.rho, 500.0, 2000.0, unit="kg/m^3")
+        _require("g", self.g, 0.0, 100.0, unit="m/s^2")
         if self.mass is not None:
-            _require("mass", self.mass, 0.0, 1e9)
+            _require("mass", self.mass, 0.0, 1e9, unit="kg")
 
     @property
     def waterplane_area(self) -> float:
@@ -106,7 +114,7 @@ class LinearDamperPTO:
     c: float
 
     def __post_init__(self) -> None:
-        _require("c", self.c, 0.0, 1e9, low_open=False)
+        _require("c", self.c, 0.0, 1e9, low_open=False, unit="N s/m")
 
 
 Load = ResistiveLoad | RCLoad | BatteryLoad | ACResistiveLoad
@@ -140,6 +148,9 @@ class GeneratorPTO:
                 "load must be a ResistiveLoad, RCLoad, BatteryLoad or ACResistiveLoad; "
                 f"got {type(self.load).__name__}"
             )
+        _require_type("generator", self.generator, LinearGenerator)
+        _require_type("cable", self.cable, SeaCable)
+        _require_type("rectifier", self.rectifier, DiodeBridge)
 
     @property
     def phase_inductance(self) -> float:
@@ -177,9 +188,11 @@ class ExtraForce:
     quadratic_drag: float = 0.0
 
     def __post_init__(self) -> None:
-        _require("stiffness", self.stiffness, -np.inf, np.inf)
-        _require("damping", self.damping, -np.inf, np.inf)
-        _require("quadratic_drag", self.quadratic_drag, 0.0, np.inf, low_open=False)
+        _require("stiffness", self.stiffness, -np.inf, np.inf, unit="N/m")
+        _require("damping", self.damping, -np.inf, np.inf, unit="N s/m")
+        _require(
+            "quadratic_drag", self.quadratic_drag, 0.0, np.inf, low_open=False, unit="N s^2/m^2"
+        )
 
 
 @dataclass(frozen=True)
@@ -200,8 +213,7 @@ class RadiationConfig:
 
     def __post_init__(self) -> None:
         _require("fit_tolerance", self.fit_tolerance, 0.0, 0.5)
-        if int(self.max_order) != self.max_order or not (2 <= self.max_order <= 40):
-            raise ValueError(f"max_order must be an integer in [2, 40]; got {self.max_order!r}")
+        require_integer("max_order", self.max_order, 2, 40)
 
 
 def _default_hydro() -> HydroData:
@@ -233,10 +245,15 @@ class WECConfig:
     extra_force: ExtraForce | None = None
 
     def __post_init__(self) -> None:
+        _require_type("buoy", self.buoy, BuoyConfig)
         if not isinstance(self.pto, (LinearDamperPTO, GeneratorPTO)):
             raise TypeError(
                 f"pto must be a GeneratorPTO or LinearDamperPTO; got {type(self.pto).__name__}"
             )
+        _require_type("hydro", self.hydro, HydroData)
+        _require_type("radiation", self.radiation, RadiationConfig)
+        if self.extra_force is not None:
+            _require_type("extra_force", self.extra_force, ExtraForce)
         for name in ("diameter", "draft", "water_depth", "rho", "g"):
             expected = float(getattr(self.buoy, name))
             stored = self.hydro.attrs.get(name)

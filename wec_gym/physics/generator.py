@@ -74,17 +74,19 @@ class LinearGenerator:
     end_stop_stiffness: float = 1.0e6
 
     def __post_init__(self) -> None:
-        _require("pole_width", self.pole_width, 0.0, 1.0)
+        _require("pole_width", self.pole_width, 0.0, 1.0, unit="m")
         _require("coil_turns", self.coil_turns, 0.0, 1e5)
-        _require("flux_amplitude", self.flux_amplitude, 0.0, 100.0)
-        _require("stator_resistance", self.stator_resistance, 0.0, 1e3, low_open=False)
-        _require("stator_inductance", self.stator_inductance, 0.0, 10.0)
-        _require("initial_phase", self.initial_phase, -np.inf, np.inf)
-        _require("stator_length", self.stator_length, 0.0, 100.0)
-        _require("translator_length", self.translator_length, 0.0, 100.0)
+        _require("flux_amplitude", self.flux_amplitude, 0.0, 100.0, unit="Wb")
+        _require("stator_resistance", self.stator_resistance, 0.0, 1e3, low_open=False, unit="ohm")
+        _require("stator_inductance", self.stator_inductance, 0.0, 10.0, unit="H")
+        _require("initial_phase", self.initial_phase, -np.inf, np.inf, unit="rad")
+        _require("stator_length", self.stator_length, 0.0, 100.0, unit="m")
+        _require("translator_length", self.translator_length, 0.0, 100.0, unit="m")
         if self.end_stop_position is not None:
-            _require("end_stop_position", self.end_stop_position, 0.0, 100.0)
-        _require("end_stop_stiffness", self.end_stop_stiffness, 0.0, 1e12, low_open=False)
+            _require("end_stop_position", self.end_stop_position, 0.0, 100.0, unit="m")
+        _require(
+            "end_stop_stiffness", self.end_stop_stiffness, 0.0, 1e12, low_open=False, unit="N/m"
+        )
 
     @property
     def magnetic_wavelength(self) -> float:
@@ -128,8 +130,8 @@ class SeaCable:
     inductance: float = 1e-3
 
     def __post_init__(self) -> None:
-        _require("resistance", self.resistance, 0.0, 1e3, low_open=False)
-        _require("inductance", self.inductance, 0.0, 10.0, low_open=False)
+        _require("resistance", self.resistance, 0.0, 1e3, low_open=False, unit="ohm")
+        _require("inductance", self.inductance, 0.0, 10.0, low_open=False, unit="H")
 
 
 @nb.njit(cache=True, inline="always")
@@ -165,6 +167,18 @@ def _gradient_from_phase(s0, c0, z, params, out):  # pragma: no cover - jit
 
 
 @nb.njit(cache=True, inline="always")
+def _small_rotation(d):  # pragma: no cover - jit
+    """``sin d`` and ``cos d`` by their Taylor series to ``d^10``: exact to round-off for
+    ``|d| <= 0.25``."""
+    d2 = d * d
+    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+    cd = 1.0 - d2 / 2.0 * (
+        1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0)))
+    )
+    return sd, cd
+
+
+@nb.njit(cache=True, inline="always")
 def flux_linkage_gradient(z, params, out):  # pragma: no cover - jit
     """``d lambda_k / dz`` [Wb/m] of the three phases into ``out``; returns nothing.
 
@@ -187,12 +201,33 @@ def flux_linkage_gradient_near(z, z_ref, s_ref, c_ref, params, out):  # pragma: 
     if abs(d) > 0.25:
         flux_linkage_gradient(z, params, out)
         return
-    d2 = d * d
-    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
-    cd = 1.0 - d2 / 2.0 * (
-        1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0)))
-    )
+    sd, cd = _small_rotation(d)
     _gradient_from_phase(s_ref * cd + c_ref * sd, c_ref * cd - s_ref * sd, z, params, out)
+
+
+@nb.njit(cache=True, inline="always")
+def flux_linkage_from_phase(s0, c0, z, params, out):  # pragma: no cover - jit
+    """``lambda_k`` [Wb] of the three phases into ``out``, from ``sin`` and ``cos`` of the
+    electrical angle of phase 0 at ``z`` [m]."""
+    act = active_length(z, params.stator_length, params.translator_length)[0]
+    half_root3 = 0.8660254037844386
+    amplitude = params.flux_linkage_amplitude * act
+    out[0] = amplitude * s0
+    out[1] = amplitude * (-0.5 * s0 - half_root3 * c0)
+    out[2] = amplitude * (-0.5 * s0 + half_root3 * c0)
+
+
+@nb.njit(cache=True, inline="always")
+def flux_linkage_near(z, z_ref, s_ref, c_ref, params, out):  # pragma: no cover - jit
+    """``lambda_k(z)`` [Wb] into ``out``, rotating a known ``(sin, cos)`` at ``z_ref`` as
+    :func:`flux_linkage_gradient_near` does."""
+    d = params.wavenumber * (z - z_ref)
+    if abs(d) > 0.25:
+        phase = params.wavenumber * z + params.initial_phase
+        flux_linkage_from_phase(np.sin(phase), np.cos(phase), z, params, out)
+        return
+    sd, cd = _small_rotation(d)
+    flux_linkage_from_phase(s_ref * cd + c_ref * sd, c_ref * cd - s_ref * sd, z, params, out)
 
 
 def flux_linkage(generator: LinearGenerator, z: NDArray[np.float64]) -> NDArray[np.float64]:

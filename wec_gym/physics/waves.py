@@ -19,22 +19,50 @@ Linear wave kinematics, for the whole package: the dispersion relation
 ``c_g = (omega / k) / 2 (1 + 2 k h / sinh(2 k h))`` (:func:`group_velocity`) and the
 incident wave power per metre of crest ``J = rho g int S(omega) c_g(omega) d omega``
 (:func:`wave_power`).
+
+Waves the linear model can represent (checked when a wave is made, and by
+``wave.check_depth(water_depth)`` where the depth is known):
+
+- steepness below the breaking limit of Miche (1944),
+  ``H / L <= 0.142 tanh(k h)`` (:data:`BREAKING_STEEPNESS`; Michell's 1893 deep-water
+  limit ``H / L <= 0.142`` at ``h -> inf``). A regular wave is checked with its height
+  ``H = 2 a``; an irregular sea with its significant steepness ``H_s / L_p`` at the peak
+  period. Seas observed in nature stay below about ``H_s / L_p = 1 / 15`` (DNV-RP-C205,
+  sec. 3.5.5.4), but wave-tank and design studies use steeper ones (the default sweep
+  grid of :func:`wec_gym.optimize.sweep_sea_states` reaches 0.12 at Hs 3 m, Tp 4 s), so
+  the hard limit is the breaking limit, past which no wave of that height exists.
+- height below the depth-limited breaking height: ``H / h <= 0.78`` for a regular wave
+  (McCowan 1894, :data:`DEPTH_BREAKING_INDEX`) and ``H_s / h <= 0.6`` for an irregular
+  sea (the saturated surf zone, ``H_rms / h = 0.42`` of Thornton and Guza 1983 with
+  ``H_s = sqrt(2) H_rms``; :data:`SIGNIFICANT_DEPTH_INDEX`).
+- an irregular sea's component band holds at least 99 % of the spectrum's energy
+  (:data:`ENERGY_FRACTION`), so that the realisation has the requested ``H_s``; and
+  ``H_s <= 30 m`` (:data:`MAX_SIGNIFICANT_HEIGHT`; the highest measured is about 19 m).
+
+These limits bound the physics; linear theory is already approximate well below them
+(second-order effects grow with ``k a``), which is the user's judgement, not an error.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cache
-from typing import Literal
+from typing import Any, Final, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import integrate
+from scipy import integrate, optimize
 
+from .checks import require_in_range, require_integer, require_number, require_seed
 from .constants import RHO, G
 from .signals import harmonic_sum
 
 __all__ = [
+    "BREAKING_STEEPNESS",
+    "DEPTH_BREAKING_INDEX",
+    "ENERGY_FRACTION",
+    "MAX_SIGNIFICANT_HEIGHT",
+    "SIGNIFICANT_DEPTH_INDEX",
     "SPECTRA",
     "IrregularWave",
     "RealisedWave",
@@ -57,11 +85,68 @@ SpectrumName = Literal["pierson-moskowitz", "jonswap", "bretschneider"]
 SPECTRA: tuple[str, ...] = ("pierson-moskowitz", "jonswap", "bretschneider")
 
 
-def _check_sea_state(Hs: float, Tp: float) -> None:
-    if not (np.isfinite(Hs) and Hs > 0.0):
-        raise ValueError(f"Hs must be a finite significant wave height > 0 m; got {Hs!r}")
-    if not (np.isfinite(Tp) and Tp > 0.0):
-        raise ValueError(f"Tp must be a finite peak period > 0 s; got {Tp!r}")
+#: Miche's breaking limit of the steepness, ``H / L <= 0.142 tanh(k h)`` [-].
+BREAKING_STEEPNESS: Final[float] = 0.142
+#: McCowan's depth-limited breaking index of a regular wave, ``H / h <= 0.78`` [-].
+DEPTH_BREAKING_INDEX: Final[float] = 0.78
+#: Depth-limited significant wave height of a random sea, ``H_s / h <= 0.6`` [-].
+SIGNIFICANT_DEPTH_INDEX: Final[float] = 0.6
+#: Highest significant wave height accepted [m] (measured seas stay below about 19 m).
+MAX_SIGNIFICANT_HEIGHT: Final[float] = 30.0
+#: Least fraction of the spectrum's energy an irregular wave's band must hold [-].
+ENERGY_FRACTION: Final[float] = 0.99
+
+
+def _check_sea_state(Hs: Any, Tp: Any) -> tuple[float, float]:
+    hs = require_in_range("Hs", Hs, 0.0, np.inf, unit="m")
+    tp = require_in_range("Tp", Tp, 0.0, np.inf, unit="s")
+    return hs, tp
+
+
+def _check_water_depth(water_depth: Any) -> float:
+    depth = require_number("water_depth", water_depth, "m")
+    if not depth > 0.0:  # also rejects NaN; inf is deep water
+        raise ValueError(f"water_depth must be in (0, inf] m; got {water_depth!r}")
+    return depth
+
+
+def _check_steepness(
+    height_name: str,
+    height: float,
+    omega: float,
+    water_depth: float,
+    what: str,
+    alternative: str = "",
+) -> None:
+    """Miche's breaking limit ``height / L <= 0.142 tanh(k h)`` at frequency ``omega``.
+
+    ``alternative`` ends the message with the other parameter's allowed range.
+    """
+    k = float(wavenumber(omega, water_depth)[()])
+    length = 2.0 * np.pi / k
+    limit = BREAKING_STEEPNESS * (
+        1.0 if np.isinf(water_depth) else float(np.tanh(k * water_depth))
+    )
+    steepness = height / length
+    if steepness > limit:
+        where = "deep water" if np.isinf(water_depth) else f"water {water_depth:g} m deep"
+        raise ValueError(
+            f"{height_name} = {height:g} m at {what} is steeper than a wave can be: "
+            f"{height_name}/L = {steepness:.3g} with L = {length:.4g} m in {where}; the "
+            f"breaking limit (Miche) is {height_name}/L <= 0.142 tanh(kh) = {limit:.3g}, "
+            f"so {height_name} must be in (0, {limit * length:.4g}] m at this period{alternative}"
+        )
+
+
+def _check_depth_limited(
+    height_name: str, height: float, water_depth: float, index: float, source: str
+) -> None:
+    if height > index * water_depth:
+        raise ValueError(
+            f"{height_name} = {height:g} m breaks in water {water_depth:g} m deep: the "
+            f"depth-limited breaking height ({source}) is {height_name} <= {index:g} h = "
+            f"{index * water_depth:.4g} m"
+        )
 
 
 def pierson_moskowitz_spectrum(omega: ArrayLike, Hs: float, Tp: float) -> FloatArray:
@@ -136,16 +221,35 @@ def bretschneider_spectrum(omega: ArrayLike, Hs: float, Tp: float) -> FloatArray
 def _jonswap_normalisation(gamma: float, sigma_a: float, sigma_b: float) -> float:
     """Factor that brings the peak-enhanced spectrum back to m0 = Hs^2 / 16."""
 
-    def shape(x: float) -> float:  # omega / omega_p, Hs = 4, Tp = 2 pi
-        sigma = sigma_a if x <= 1.0 else sigma_b
-        pm = 5.0 / 16.0 * 16.0 / x**5 * np.exp(-1.25 / x**4)
-        return pm * gamma ** np.exp(-((x - 1.0) ** 2) / (2.0 * sigma**2))
-
     m0 = sum(
-        integrate.quad(shape, lo, hi, limit=200)[0]
+        integrate.quad(_jonswap_shape, lo, hi, args=(gamma, sigma_a, sigma_b), limit=200)[0]
         for lo, hi in ((0.05, 1.0), (1.0, 5.0), (5.0, np.inf))
     )
     return 1.0 / m0  # Hs = 4 m has m0 = 1 m^2
+
+
+def _jonswap_shape(x: float, gamma: float, sigma_a: float, sigma_b: float) -> float:
+    """Unnormalised JONSWAP density at ``x = omega / omega_p`` for Hs = 4 m, Tp = 2 pi s."""
+    sigma = sigma_a if x <= 1.0 else sigma_b
+    pm = 5.0 / 16.0 * 16.0 / x**5 * np.exp(-1.25 / x**4)
+    return float(pm * gamma ** np.exp(-((x - 1.0) ** 2) / (2.0 * sigma**2)))
+
+
+@cache
+def _energy_below(spectrum: str, gamma: float, x: float) -> float:
+    """Fraction of the spectrum's energy ``m0`` below ``omega = x omega_p`` [-]."""
+    if x <= 0.0:
+        return 0.0
+    if spectrum != "jonswap":  # PM and Bretschneider: exp(-5/4 (omega_p / omega)^4)
+        return float(np.exp(-1.25 / x**4))
+    alpha = _jonswap_normalisation(gamma, 0.07, 0.09)
+    pieces = [(0.05, min(x, 1.0))] + ([(1.0, x)] if x > 1.0 else [])
+    below = sum(
+        integrate.quad(_jonswap_shape, lo, hi, args=(gamma, 0.07, 0.09), limit=200)[0]
+        for lo, hi in pieces
+        if hi > lo
+    )
+    return float(min(1.0, alpha * below))
 
 
 def jonswap_spectrum(
@@ -182,11 +286,10 @@ def jonswap_spectrum(
     ndarray
         Spectral density [m^2 s/rad].
     """
-    if not (1.0 <= gamma <= 10.0):
-        raise ValueError(f"gamma must be a peak enhancement factor in [1, 10]; got {gamma!r}")
+    require_in_range("gamma", gamma, 1.0, 10.0, low_open=False)
     for name, value in (("sigma_a", sigma_a), ("sigma_b", sigma_b)):
-        if not (np.isfinite(value) and 0.0 < value <= 1.0):
-            raise ValueError(f"{name} must be a relative peak width in (0, 1]; got {value!r}")
+        require_in_range(name, value, 0.0, 1.0)
+    _check_sea_state(Hs, Tp)
     w = np.asarray(omega, dtype=float)
     wpk = 2.0 * np.pi / Tp
     sigma = np.where(w <= wpk, sigma_a, sigma_b)
@@ -218,16 +321,17 @@ def spectral_moment(omega: ArrayLike, spectrum: ArrayLike, order: int = 0) -> fl
 
 def _check_kinematics(omega: ArrayLike, water_depth: float, g: float) -> FloatArray:
     """``omega`` as a float array, after checking the three inputs of the dispersion relation."""
-    om = np.asarray(omega, dtype=float)
+    try:
+        om = np.asarray(omega, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"omega must be angular frequencies [rad/s]; got {omega!r}") from None
     bad = ~(np.isfinite(om) & (om > 0.0))
     if np.any(bad):
         raise ValueError(
             f"omega must be finite angular frequencies in (0, inf) rad/s; got {om[bad].flat[0]!r}"
         )
-    if not (water_depth > 0.0):  # also rejects NaN
-        raise ValueError(f"water_depth must be in (0, inf] m; got {water_depth!r}")
-    if not (np.isfinite(g) and g > 0.0):
-        raise ValueError(f"g must be a finite acceleration in (0, inf) m/s^2; got {g!r}")
+    _check_water_depth(water_depth)
+    require_in_range("g", g, 0.0, np.inf, unit="m/s^2")
     return om
 
 
@@ -331,6 +435,31 @@ class WaveComponents:
     amplitude: FloatArray
     phase: FloatArray
 
+    def __post_init__(self) -> None:
+        arrays = {}
+        for name in ("omega", "amplitude", "phase"):
+            value = getattr(self, name)
+            try:
+                arrays[name] = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                raise TypeError(f"{name} must be an array of numbers; got {value!r}") from None
+            if arrays[name].ndim != 1 or not np.all(np.isfinite(arrays[name])):
+                raise ValueError(
+                    f"{name} must be a finite 1-D array; got shape {arrays[name].shape}"
+                )
+            object.__setattr__(self, name, arrays[name])
+        if not arrays["omega"].shape == arrays["amplitude"].shape == arrays["phase"].shape:
+            raise ValueError(
+                "omega, amplitude and phase must have one shape; got "
+                f"{arrays['omega'].shape}, {arrays['amplitude'].shape}, {arrays['phase'].shape}"
+            )
+        if np.any(arrays["omega"] <= 0.0):
+            raise ValueError(
+                f"omega must be angular frequencies > 0 rad/s; got {arrays['omega'].min()!r}"
+            )
+        if np.any(arrays["amplitude"] < 0.0):
+            raise ValueError(f"amplitude must be >= 0 m; got {arrays['amplitude'].min()!r}")
+
     @property
     def complex_amplitude(self) -> NDArray[np.complex128]:
         """``a_i exp(i theta_i)`` [m], multiplying ``exp(+i omega_i t)``."""
@@ -353,17 +482,30 @@ class Wave:
         """Period of the dominant component [s]."""
         raise NotImplementedError
 
+    def check_depth(self, water_depth: float) -> None:
+        """Raise ValueError if this wave cannot exist in water ``water_depth`` deep [m].
+
+        The base class checks only ``water_depth`` itself; the subclasses add the
+        breaking limits of the module docstring. The simulator calls this with the buoy's
+        water depth.
+        """
+        _check_water_depth(water_depth)
+
 
 @dataclass(frozen=True)
 class RegularWave(Wave):
     """Regular (monochromatic) wave ``eta = a cos(omega t + phase)``.
 
+    The wave height ``H = 2 a`` must respect the deep-water breaking limit
+    ``H / L <= 0.142`` with ``L = 2 pi g / omega^2`` (checked here) and, once the depth
+    is known, ``H / L <= 0.142 tanh(k h)`` and ``H <= 0.78 h`` (:meth:`check_depth`).
+
     Parameters
     ----------
     amplitude : float
-        Wave amplitude ``a`` [m] (half the wave height).
+        Wave amplitude ``a`` [m] (half the wave height), >= 0.
     omega : float
-        Angular frequency [rad/s].
+        Angular frequency [rad/s], > 0.
     phase : float
         Phase at ``t = 0`` [rad].
     """
@@ -373,21 +515,32 @@ class RegularWave(Wave):
     phase: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.amplitude) and self.amplitude >= 0.0):
-            raise ValueError(
-                f"amplitude must be a finite wave amplitude >= 0 m; got {self.amplitude!r}"
-            )
-        if not (np.isfinite(self.omega) and self.omega > 0.0):
-            raise ValueError(
-                f"omega must be a finite angular frequency > 0 rad/s; got {self.omega!r}"
-            )
-        if not np.isfinite(self.phase):
-            raise ValueError(f"phase must be finite [rad]; got {self.phase!r}")
+        require_in_range("amplitude", self.amplitude, 0.0, np.inf, low_open=False, unit="m")
+        require_in_range("omega", self.omega, 0.0, np.inf, unit="rad/s")
+        require_in_range("phase", self.phase, -np.inf, np.inf, unit="rad")
+        # deep water: H <= 0.142 * 2 pi g / omega^2, i.e. omega <= sqrt(0.142 * 2 pi g / H)
+        omega_max = np.sqrt(BREAKING_STEEPNESS * 2.0 * np.pi * G / max(self.height, 1e-300))
+        _check_steepness(
+            "height", self.height, float(self.omega), np.inf,
+            f"omega = {self.omega:g} rad/s (amplitude {self.amplitude:g} m)",
+            f", or omega must lie in (0, {omega_max:.4g}] rad/s at this height",
+        )  # fmt: skip
+
+    def check_depth(self, water_depth: float) -> None:
+        """Raise ValueError unless the wave exists in water ``water_depth`` deep [m].
+
+        Checks Miche's limit ``H / L <= 0.142 tanh(k h)`` with the finite-depth
+        wavelength and McCowan's ``H / h <= 0.78``.
+        """
+        depth = _check_water_depth(water_depth)
+        what = f"omega = {self.omega:g} rad/s (amplitude {self.amplitude:g} m)"
+        _check_steepness("height", self.height, float(self.omega), depth, what)
+        _check_depth_limited("height", self.height, depth, DEPTH_BREAKING_INDEX, "McCowan")
 
     @property
     def height(self) -> float:
         """Wave height ``2 a`` [m]."""
-        return 2.0 * self.amplitude
+        return 2.0 * float(self.amplitude)
 
     @property
     def peak_period(self) -> float:
@@ -407,25 +560,32 @@ class RegularWave(Wave):
 class IrregularWave(Wave):
     """Irregular long-crested sea state from a wave spectrum.
 
+    The sea state must be one that exists (see the module docstring): significant
+    steepness ``Hs / Lp <= 0.142`` with the deep-water wavelength ``Lp = g Tp^2 / 2 pi``
+    (checked here), ``Hs <= 30 m``, a component band that holds at least 99 % of the
+    spectrum's energy; and, once the depth is known, ``Hs / Lp <= 0.142 tanh(k_p h)`` and
+    ``Hs <= 0.6 h`` (:meth:`check_depth`).
+
     Parameters
     ----------
     Hs : float
-        Significant wave height [m].
+        Significant wave height [m], in (0, 30].
     Tp : float
-        Peak period [s].
+        Peak period [s], > 0.
     spectrum : {"pierson-moskowitz", "jonswap", "bretschneider"}
         Spectrum shape (see the ``*_spectrum`` functions of this module).
     gamma : float
-        JONSWAP peak enhancement factor [-]; used only for ``"jonswap"``.
+        JONSWAP peak enhancement factor [-], in [1, 10]; used only for ``"jonswap"``.
     seed : int, numpy.random.Generator or None
-        Source of the random phases and frequency offsets. An int gives the same
+        Source of the random phases and frequency offsets: an integer >= 0 gives the same
         realisation every time; ``None`` draws a fresh one unless ``components`` is given
         a generator.
     n_components : int
-        Number of harmonic components, at least 10.
+        Number of harmonic components, an integer in [10, 100000].
     omega_range : (float, float) or None
         Frequency band [rad/s]; default ``(0.5, 5) * 2 pi / Tp``, which holds all but
-        about 0.2 % of the energy of the Pierson-Moskowitz spectrum.
+        about 0.2 % of the energy of the Pierson-Moskowitz spectrum. A given band must
+        hold at least 99 % of the energy (:meth:`energy_band` gives that band).
     """
 
     Hs: float
@@ -437,20 +597,88 @@ class IrregularWave(Wave):
     omega_range: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
-        _check_sea_state(self.Hs, self.Tp)
-        if self.spectrum not in SPECTRA:
-            raise ValueError(f"spectrum must be one of {SPECTRA}; got {self.spectrum!r}")
-        if self.spectrum == "jonswap" and not (1.0 <= self.gamma <= 10.0):
+        hs, tp = _check_sea_state(self.Hs, self.Tp)
+        if hs > MAX_SIGNIFICANT_HEIGHT:
             raise ValueError(
-                f"gamma must be a peak enhancement factor in [1, 10]; got {self.gamma!r}"
+                f"Hs must be a significant wave height in (0, {MAX_SIGNIFICANT_HEIGHT:g}] m "
+                f"(the highest measured is about 19 m); got {self.Hs!r}"
             )
-        if int(self.n_components) != self.n_components or self.n_components < 10:
-            raise ValueError(f"n_components must be an integer >= 10; got {self.n_components!r}")
+        if not isinstance(self.spectrum, str) or self.spectrum not in SPECTRA:
+            raise ValueError(f"spectrum must be one of {SPECTRA}; got {self.spectrum!r}")
+        require_in_range("gamma", self.gamma, 1.0, 10.0, low_open=False)
+        require_seed("seed", self.seed)
+        require_integer("n_components", self.n_components, 10, 100_000)
+        if self.omega_range is not None:
+            try:
+                lo, hi = self.omega_range
+            except (TypeError, ValueError):
+                raise ValueError(
+                    f"omega_range must be (low, high) with 0 < low < high < inf rad/s; "
+                    f"got {self.omega_range!r}"
+                ) from None
+            require_number("omega_range[0]", lo, "rad/s")
+            require_number("omega_range[1]", hi, "rad/s")
         lo, hi = self.band
         if not (0.0 < lo < hi and np.isfinite(hi)):
             raise ValueError(
                 f"omega_range must be (low, high) with 0 < low < high < inf rad/s; got {self.omega_range!r}"
             )
+        tp_min = np.sqrt(2.0 * np.pi * hs / (BREAKING_STEEPNESS * G))  # Hs <= 0.142 g Tp^2 / 2 pi
+        _check_steepness(
+            "Hs", hs, 2.0 * np.pi / tp, np.inf, f"Tp = {tp:g} s",
+            f", or Tp must be >= {tp_min:.4g} s at this Hs",
+        )  # fmt: skip
+        held = self.energy_fraction(lo, hi)
+        if held < ENERGY_FRACTION:
+            band_lo, band_hi = self.energy_band(ENERGY_FRACTION)
+            raise ValueError(
+                f"omega_range = ({lo:g}, {hi:g}) rad/s holds {100 * held:.3g} % of the "
+                f"spectrum's energy, so the waves would fall short of Hs = {hs:g} m; it must "
+                f"hold at least {100 * ENERGY_FRACTION:g} %, e.g. contain "
+                f"[{band_lo:.4g}, {band_hi:.4g}] rad/s"
+            )
+
+    def check_depth(self, water_depth: float) -> None:
+        """Raise ValueError unless the sea exists in water ``water_depth`` deep [m].
+
+        Checks ``Hs / Lp <= 0.142 tanh(k_p h)`` (Miche's limit at the peak period, with
+        the finite-depth wavelength) and ``Hs <= 0.6 h`` (the saturated surf zone).
+        """
+        depth = _check_water_depth(water_depth)
+        _check_steepness("Hs", float(self.Hs), 2.0 * np.pi / self.Tp, depth, f"Tp = {self.Tp:g} s")
+        _check_depth_limited(
+            "Hs", float(self.Hs), depth, SIGNIFICANT_DEPTH_INDEX, "random waves, Thornton & Guza"
+        )
+
+    def energy_fraction(self, omega_low: float, omega_high: float) -> float:
+        """Fraction of the spectrum's energy ``m0`` between two frequencies [rad/s] [-]."""
+        wp = 2.0 * np.pi / self.Tp
+        gamma = float(self.gamma)
+        return _energy_below(self.spectrum, gamma, omega_high / wp) - _energy_below(
+            self.spectrum, gamma, omega_low / wp
+        )
+
+    def energy_band(self, fraction: float = ENERGY_FRACTION) -> tuple[float, float]:
+        """The band [rad/s] holding ``fraction`` of the energy, with equal tails outside.
+
+        Parameters
+        ----------
+        fraction : float
+            Fraction of ``m0`` inside the band [-], in (0, 1).
+        """
+        require_in_range("fraction", fraction, 0.0, 1.0 - 1e-12)
+        tail = 0.5 * (1.0 - fraction)
+        wp = 2.0 * np.pi / self.Tp
+        gamma = float(self.gamma)
+
+        def quantile(p: float) -> float:
+            if self.spectrum != "jonswap":
+                return float((1.25 / -np.log(p)) ** 0.25)
+            return float(
+                optimize.brentq(lambda x: _energy_below("jonswap", gamma, x) - p, 0.2, 50.0)
+            )
+
+        return wp * quantile(tail), wp * quantile(1.0 - tail)
 
     @property
     def peak_period(self) -> float:
@@ -481,6 +709,11 @@ class IrregularWave(Wave):
         rng : numpy.random.Generator, optional
             Overrides ``seed``; the env passes its own ``np_random`` here.
         """
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise TypeError(
+                f"rng must be a numpy.random.Generator or None; got {type(rng).__name__} "
+                "(give an integer seed as IrregularWave(seed=...))"
+            )
         if rng is None:
             rng = (
                 self.seed
@@ -513,6 +746,13 @@ class RealisedWave(Wave):
 
     realisation: WaveComponents
     period: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.realisation, WaveComponents):
+            raise TypeError(
+                f"realisation must be a WaveComponents; got {type(self.realisation).__name__}"
+            )
+        require_in_range("period", self.period, 0.0, np.inf, unit="s")
 
     @property
     def peak_period(self) -> float:
@@ -573,13 +813,17 @@ def estimate_sea_state(
     """
     from scipy.signal import welch
 
-    eta = np.asarray(elevation, dtype=float)
+    try:
+        eta = np.asarray(elevation, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"elevation must be an array of samples [m]; got {elevation!r}") from None
     if eta.ndim != 1 or eta.size < 16 or not np.all(np.isfinite(eta)):
         raise ValueError(
             f"elevation must be a finite 1-D record of >= 16 samples; got shape {eta.shape}"
         )
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt must be a sample spacing > 0 s; got {dt!r}")
+    dt = require_in_range("dt", dt, 0.0, np.inf, unit="s")
+    segment = require_in_range("segment", segment, 0.0, np.inf, unit="s")
+    ratio = energy_period_ratio(spectrum, gamma)  # checks spectrum and gamma
     hs = 4.0 * float(np.std(eta))
     nperseg = int(min(eta.size, max(16, round(segment / dt))))
     f, density = welch(eta - eta.mean(), fs=1.0 / dt, nperseg=nperseg)
@@ -588,7 +832,7 @@ def estimate_sea_state(
     if not m0 > 0:
         raise ValueError("elevation has no variance: no sea state to estimate")
     energy_period = float(np.trapezoid(density / f, f)) / m0
-    return hs, energy_period / energy_period_ratio(spectrum, gamma)
+    return hs, energy_period / ratio
 
 
 def wave_power(wave: Wave, water_depth: float, rho: float = RHO, g: float = G) -> float:
@@ -621,8 +865,11 @@ def wave_power(wave: Wave, water_depth: float, rho: float = RHO, g: float = G) -
     ValueError
         If an input is out of range.
     """
-    if not (np.isfinite(rho) and rho > 0.0):
-        raise ValueError(f"rho must be a finite density in (0, inf) kg/m^3; got {rho!r}")
+    if not isinstance(wave, Wave):
+        raise TypeError(
+            f"wave must be a Wave (RegularWave, IrregularWave, ...); got {type(wave).__name__}"
+        )
+    require_in_range("rho", rho, 0.0, np.inf, unit="kg/m^3")
     if isinstance(wave, IrregularWave):
         omega = np.linspace(*wave.band, 2000)
         c_g = group_velocity(omega, water_depth, g)
