@@ -19,7 +19,9 @@ def test_regular_wave_matches_frequency_domain(paper_config, omega, damping):
     """
     config = paper_config.with_pto(wg.LinearDamperPTO(c=damping))
     period = 2 * np.pi / omega
-    res = wg.simulate(config, wg.RegularWave(amplitude=0.4, omega=omega), duration=60 * period)
+    res = wg.simulate(
+        config, wg.RegularWave(amplitude=0.4, omega=omega), duration=round(60 * period, 3)
+    )
     t0 = 30 * period
     fd = heave_response(
         config.hydro, omega, config.buoy.moving_mass, config.buoy.hydrostatic_stiffness, damping
@@ -41,7 +43,7 @@ def test_optimal_passive_damping_maximises_time_domain_power(paper_config):
     powers = []
     for c in (0.7 * c_opt, c_opt, 1.3 * c_opt):
         res = wg.simulate(paper_config.with_pto(wg.LinearDamperPTO(c=c)),
-                          wg.RegularWave(0.4, omega), duration=40 * period, record_dt=0.01)  # fmt: skip
+                          wg.RegularWave(0.4, omega), duration=round(40 * period, 3), record_dt=0.01)  # fmt: skip
         powers.append(res.mean_power("mechanical", t_start=20 * period))
     assert powers[1] > powers[0] and powers[1] > powers[2]
 
@@ -198,7 +200,7 @@ def test_bad_simulation_arguments_raise(paper_config, kwargs, match):
 
 def test_wave_outside_hydro_range_raises(paper_config):
     with pytest.raises(ValueError, match="omega must lie in"):
-        wg.simulate(paper_config, wg.RegularWave(0.1, 20.0), duration=1.0)
+        wg.simulate(paper_config, wg.RegularWave(0.001, 20.0), duration=1.0)
 
 
 def test_bad_pto_type_raises():

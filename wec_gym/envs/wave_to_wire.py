@@ -142,7 +142,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     The energy delivered to the load during the interval, times ``reward_scale``
     (default 1e-3: kJ). ``info`` carries, under stable keys, the interval's energies in J
     (``"load_energy"``, ``"pto_work"``, ``"excitation_work"``, ``"radiated_energy"``,
-    ``"stator_copper_loss"``, ``"cable_copper_loss"``, ``"diode_loss"``, ``"emf_work"``,
+    ``"stator_copper_loss"``, ``"cable_copper_loss"``, ``"diode_loss"``, ``"numerical_dissipation"``, ``"emf_work"``,
     ``"extra_work"``), ``"mean_load_power"`` and ``"mean_mechanical_power"`` in W,
     ``"resistance"`` in ohm, ``"position"`` (heave at the interval's end) in m,
     ``"dc_voltage"`` (at the interval's end) in V, ``"time"`` in s and ``"sea_state"`` (the episode's

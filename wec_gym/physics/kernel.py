@@ -15,11 +15,23 @@ one of
   ``LOAD_RC``, ``LOAD_BATTERY``);
 - the generator with sea cable on a three-phase resistive load (``LOAD_AC``).
 
-For the generator, ``F_pto = sum_k lambda_k'(z) i_k``. Each step first advances the
-circuit implicitly (see :mod:`wec_gym.physics.circuit`) with the EMF at the predicted
-mid-step (or, on switching steps, end-of-step) motion, then the mechanics by RK4 with the
-phase currents varying linearly over the step. All work integrals are accumulated as the
-state advances, so the energy ledger closes to the scheme's accuracy.
+For the generator, ``F_pto = sum_k lambda_k'(z) i_k``. Each step is energy-consistent
+by construction:
+
+1. the circuit (see :mod:`wec_gym.physics.circuit`) is driven by the step-mean EMF
+   ``e_k = -(lambda_k(z_end) - lambda_k(z)) / dt`` of the motion predicted from the
+   step's start, and advanced by one implicit-midpoint step; where that step would leave
+   a diode conducting backwards (a commutation, or ringing after a resistance jump), by
+   :data:`BRIDGE_SUBSTEPS` sub-steps, each midpoint where consistent and backward Euler
+   (L-stable) where a diode commutates, the latter's numerical dissipation
+   ``L/2 |Delta i|^2 + C/2 (Delta V)^2`` booked as ``numerical_dissipation``;
+2. the mechanics advance by RK4 with the circuit step's mean currents held over the
+   step, so that the PTO work they integrate is ``-sum_k i_k (lambda_k(z_new) -
+   lambda_k(z))``, which is also what the EMF work books, along the motion taken.
+
+The electrical ledger then closes exactly, and PTO and EMF work differ only by the
+motion predictor's error (below 1e-6 of PTO work with the resistance switching every
+step). All work integrals accumulate as the state advances.
 
 A prescribed motion (``motion`` arrays of position and velocity on the half-step grid)
 replaces the mechanics, as on a generator test bench.
@@ -38,7 +50,12 @@ import numba as nb
 import numpy as np
 
 from .circuit import FASTMATH, PATTERN_SIGN, solve_bridge
-from .generator import flux_linkage_gradient, flux_linkage_gradient_near
+from .generator import (
+    flux_linkage_from_phase,
+    flux_linkage_gradient,
+    flux_linkage_gradient_near,
+    flux_linkage_near,
+)
 from .kernel_interface import (
     CABLE_COPPER_LOSS,
     CAPACITOR_VOLTAGE,
@@ -57,6 +74,7 @@ from .kernel_interface import (
     N_MECHANICAL_WORK,
     N_SERIES,
     N_WORK,
+    NUMERICAL_DISSIPATION,
     PHASE_CURRENT,
     PHASE_EMF,
     POSITION,
@@ -94,6 +112,137 @@ def _extra_force(z, v, mech):  # pragma: no cover - jit
     elif z < -mech.end_stop_position:
         f -= mech.end_stop_stiffness * (z + mech.end_stop_position)
     return f
+
+
+#: Sub-steps of a circuit step in which the bridge's midpoint step is not consistent.
+BRIDGE_SUBSTEPS = 8
+
+
+@nb.njit(cache=True, inline="always", fastmath=FASTMATH)
+def _bridge_substep(
+    emf, i_start, v_cap, pattern, r_load, h, midpoint, circ, load, i_end, sol, b
+):  # pragma: no cover - jit
+    """One implicit step of ``h`` [s] of phases, bridge and DC load.
+
+    The implicit midpoint rule (``midpoint``) or backward Euler. ``sol`` receives the
+    step-mean currents and DC voltage ``[i_0, i_1, i_2, V, V_n]``, ``i_end`` the
+    currents at its end. Returns the new conduction pattern, the capacitor voltage at
+    the end, and whether the step is consistent (no reverse current at its end).
+    """
+    factor = 2.0 if midpoint else 1.0
+    l_eff = factor * circ.phase_inductance / h
+    for k in range(3):
+        b[k] = emf[k] + l_eff * i_start[k]
+    y_dc = 1.0 / r_load
+    j_dc = 0.0
+    if load.kind != LOAD_RESISTIVE:
+        y_dc += factor * load.capacitance / h
+        j_dc += factor * load.capacitance * v_cap / h
+    if load.kind == LOAD_BATTERY:
+        j_dc += load.source_voltage / r_load
+    g = 1.0 / (l_eff + circ.stator_resistance + circ.cable_resistance + circ.on_resistance)
+    new_pattern = solve_bridge(b, g, circ.forward_voltage, y_dc, j_dc, pattern, sol)
+    if not midpoint:
+        for k in range(3):
+            i_end[k] = sol[k]
+        return new_pattern, (sol[3] if load.kind != LOAD_RESISTIVE else v_cap), True
+    consistent = new_pattern == pattern
+    for k in range(3):
+        i_end[k] = 2.0 * sol[k] - i_start[k]
+        sgn = PATTERN_SIGN[new_pattern, k]
+        if sgn * i_end[k] < 0.0 or (sgn == 0 and i_end[k] != 0.0):
+            consistent = False
+    v_end = 2.0 * sol[3] - v_cap if load.kind != LOAD_RESISTIVE else v_cap
+    return new_pattern, v_end, consistent
+
+
+@nb.njit(cache=True, inline="always", fastmath=FASTMATH)
+def _bridge_energy(sol, pattern, r_load, h, circ, load, energy, first):  # pragma: no cover - jit
+    """Add a step's ``int i^2 dt``, diode loss and load energy (see :func:`bridge_interval`)
+    to ``energy``, zeroed first if ``first``."""
+    source = load.source_voltage if load.kind == LOAD_BATTERY else 0.0
+    squares = 0.0
+    diode = 0.0
+    for k in range(3):
+        squares += sol[k] * sol[k]
+        sgn = PATTERN_SIGN[pattern, k]
+        if sgn != 0:
+            diode += circ.forward_voltage * sgn * sol[k] + circ.on_resistance * sol[k] * sol[k]
+    load_power = sol[3] * (sol[3] - source) / r_load
+    if first:
+        energy[0] = h * squares
+        energy[1] = h * diode
+        energy[2] = h * load_power
+        energy[3] = 0.0
+    else:
+        energy[0] += h * squares
+        energy[1] += h * diode
+        energy[2] += h * load_power
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def bridge_substeps(
+    emf, i_old, v_cap, pattern, r_load, dt, circ, load, i_new, i_mean, sol, b, i_start, energy
+):  # pragma: no cover - compiled; the twin is in kernel_reference
+    """Advance phases, diode bridge and DC load over one step ``dt`` [s] at a constant EMF.
+
+    Called where one implicit-midpoint step of ``dt`` (second order and
+    energy-consistent) would leave its conduction pattern inconsistent: it takes
+    :data:`BRIDGE_SUBSTEPS` sub-steps, each a midpoint step where that is consistent and
+    backward Euler (L-stable, no reverse current) where a diode commutates. Resolving the commutation in sub-steps keeps
+    what backward Euler dissipates numerically small, and that is booked:
+    ``L/2 |i_end - i_start|^2 + C/2 (V_end - V_start)^2`` per backward-Euler sub-step.
+
+    Parameters
+    ----------
+    emf : ndarray, shape (3,)
+        Step-mean phase EMFs [V].
+    i_old : ndarray, shape (3,)
+        Phase currents at the step's start [A].
+    v_cap, pattern : float, int
+        Capacitor voltage [V] and conduction pattern at the start.
+    r_load : float
+        Load resistance [ohm].
+    circ, load : CircuitParameters, LoadParameters
+    i_new, i_mean : ndarray, shape (3,)
+        Out: currents at the step's end and their mean over the step [A].
+    sol, b, i_start : ndarray
+        Work arrays of 5, 3 and 3.
+    energy : ndarray, shape (4,)
+        Out: ``[sum_k int i_k^2 dt, diode loss, load energy, numerical dissipation]``
+        over the step [A^2 s, J, J, J].
+
+    Returns
+    -------
+    (float, int)
+        Capacitor voltage [V] and conduction pattern at the step's end.
+    """
+    h = dt / BRIDGE_SUBSTEPS
+    for k in range(3):
+        i_start[k] = i_old[k]
+        i_mean[k] = 0.0
+    for m in range(4):
+        energy[m] = 0.0
+    for _ in range(BRIDGE_SUBSTEPS):
+        new_pattern, v_end, consistent = _bridge_substep(
+            emf, i_start, v_cap, pattern, r_load, h, True, circ, load, i_new, sol, b
+        )
+        if not consistent:
+            new_pattern, v_end, consistent = _bridge_substep(
+                emf, i_start, v_cap, new_pattern, r_load, h, False, circ, load, i_new, sol, b
+            )
+            lost = 0.0
+            for k in range(3):
+                lost += (i_new[k] - i_start[k]) ** 2
+            energy[3] += 0.5 * circ.phase_inductance * lost
+            energy[3] += 0.5 * load.capacitance * (v_end - v_cap) ** 2
+        pattern = new_pattern
+        _bridge_energy(sol, pattern, r_load, h, circ, load, energy, False)
+        for k in range(3):
+            i_mean[k] += sol[k] / BRIDGE_SUBSTEPS
+            i_start[k] = i_new[k]
+        v_cap = v_end
+    return v_cap, pattern
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)
@@ -149,6 +298,7 @@ def wave_to_wire_run(
     v_f, r_on = circ.forward_voltage, circ.on_resistance
     r_phase = r_stator + r_cable
     cap, source = load.capacitance, load.source_voltage
+    battery = source if load.kind == LOAD_BATTERY else 0.0
     load_kind = load.kind
     generator = pto.has_generator
     x = y[2:].copy()
@@ -163,6 +313,8 @@ def wave_to_wire_run(
     emf = np.zeros(3)
     b = np.empty(3)
     sol = np.empty(5)
+    bridge_energy = np.zeros(4)
+    i_start = np.empty(3)
     v_cap = elec[CAPACITOR_VOLTAGE]
     pattern = int(elec[CONDUCTION_PATTERN])
     z = y[0]
@@ -173,8 +325,11 @@ def wave_to_wire_run(
     r_load = resistance[0]
     phase0 = gen.wavenumber * z + gen.initial_phase
     s_ref, c_ref = np.sin(phase0), np.cos(phase0)  # electrical angle at the step start
+    lam0 = np.zeros(3)  # flux linkage at the start of the step
+    lam_end = np.zeros(3)
     if generator:
         flux_linkage_gradient(z, gen, grad0)
+        flux_linkage_from_phase(s_ref, c_ref, z, gen, lam0)
     for step in range(n_steps):
         t = (step0 + step) * dt
         if resistance.shape[0] > 1:
@@ -187,25 +342,24 @@ def wave_to_wire_run(
         # -- mechanics at the start of the step (RK4 stage 1) and the predicted motion
         f_pto0 = -damping * v + grad0[0] * i_old[0] + grad0[1] * i_old[1] + grad0[2] * i_old[2]
         if prescribed:
-            z_mid, v_mid = motion_z[2 * step + 1], motion_v[2 * step + 1]
-            z_end, v_end = motion_z[2 * step + 2], motion_v[2 * step + 2]
+            z_end = motion_z[2 * step + 2]
         elif generator:
             f_rad0 = 0.0
             for i in range(n):
                 f_rad0 += ss_c[i] * x[i]
             a0 = (f0 - stiffness * z - f_rad0 + f_pto0 + _extra_force(z, v, mech)) / inertia
-            z_mid, v_mid = z + 0.5 * dt * v + 0.125 * dt * dt * a0, v + 0.5 * dt * a0
-            z_end, v_end = z + dt * v + 0.5 * dt * dt * a0, v + dt * a0
+            z_end = z + dt * v + 0.5 * dt * dt * a0
         else:
-            z_mid = v_mid = z_end = v_end = 0.0  # no circuit to drive
-        # -- circuit: implicit midpoint, backward Euler on switching steps
+            z_end = 0.0  # no circuit to drive
+        # -- circuit: implicit midpoint, backward Euler on switching steps, both driven by
+        # the step-mean EMF -(lambda(z_end) - lambda(z)) / dt of the predicted motion
         v_dc = 0.0
         i_dc = 0.0
         p_load = 0.0
         if generator:
-            flux_linkage_gradient_near(z_mid, z, s_ref, c_ref, gen, grad)
+            flux_linkage_near(z_end, z, s_ref, c_ref, gen, lam_end)
             for k in range(3):
-                emf[k] = -grad[k] * v_mid
+                emf[k] = -(lam_end[k] - lam0[k]) / dt
             l_eff = 2.0 * inductance / dt
             if load_kind == LOAD_AC:
                 r_star = r_load * load.star_factor
@@ -218,7 +372,12 @@ def wave_to_wire_run(
                     i_use[k] = g * (b[k] - mean_b)
                     i_new[k] = 2.0 * i_use[k] - i_old[k]
                 p_load = r_star * (i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2)
+                sq = i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2
+                work[STATOR_COPPER_LOSS] += dt * r_stator * sq
+                work[CABLE_COPPER_LOSS] += dt * r_cable * sq
+                work[LOAD_ENERGY] += dt * p_load
             else:
+                # the bridge: one midpoint step if it stays consistent, else sub-steps
                 for k in range(3):
                     b[k] = emf[k] + l_eff * i_old[k]
                 y_dc = 1.0 / r_load
@@ -230,79 +389,60 @@ def wave_to_wire_run(
                     j_dc += source / r_load
                 g = 1.0 / (l_eff + r_phase + r_on)
                 new_pattern = solve_bridge(b, g, v_f, y_dc, j_dc, pattern, sol)
-                switching = new_pattern != pattern
+                consistent = new_pattern == pattern
                 for k in range(3):
                     i_new[k] = 2.0 * sol[k] - i_old[k]
                     sgn = PATTERN_SIGN[new_pattern, k]
                     if sgn * i_new[k] < 0.0 or (sgn == 0 and i_new[k] != 0.0):
-                        switching = True
-                if switching:
-                    # backward Euler with the EMF at the end of the step
-                    flux_linkage_gradient_near(z_end, z, s_ref, c_ref, gen, grad)
-                    l_eff = inductance / dt
-                    for k in range(3):
-                        emf[k] = -grad[k] * v_end
-                        b[k] = emf[k] + l_eff * i_old[k]
-                    y_dc = 1.0 / r_load
-                    j_dc = 0.0
-                    if load_kind != LOAD_RESISTIVE:
-                        y_dc += cap / dt
-                        j_dc += cap * v_cap / dt
-                    if load_kind == LOAD_BATTERY:
-                        j_dc += source / r_load
-                    g = 1.0 / (l_eff + r_phase + r_on)
-                    new_pattern = solve_bridge(b, g, v_f, y_dc, j_dc, new_pattern, sol)
-                    for k in range(3):
-                        i_new[k] = sol[k]
-                        i_use[k] = sol[k]
-                    v_step = sol[3]
-                    if load_kind != LOAD_RESISTIVE:
-                        v_cap = sol[3]
-                else:
-                    for k in range(3):
-                        i_use[k] = sol[k]
-                    v_step = sol[3]
+                        consistent = False
+                if consistent:
+                    pattern = new_pattern
                     if load_kind != LOAD_RESISTIVE:
                         v_cap = 2.0 * sol[3] - v_cap
-                pattern = new_pattern
-                p_load = v_step * v_step / r_load
-                if load_kind == LOAD_BATTERY:
-                    p_load = v_step * (v_step - source) / r_load
-                # diode conduction loss
-                p_diode = 0.0
-                for k in range(3):
-                    sgn = PATTERN_SIGN[pattern, k]
-                    if sgn != 0:
-                        p_diode += v_f * sgn * i_use[k] + r_on * i_use[k] * i_use[k]
-                work[DIODE_LOSS] += dt * p_diode
-            sq = i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2
-            work[EMF_WORK] += dt * (emf[0] * i_use[0] + emf[1] * i_use[1] + emf[2] * i_use[2])
-            work[STATOR_COPPER_LOSS] += dt * r_stator * sq
-            work[CABLE_COPPER_LOSS] += dt * r_cable * sq
-            work[LOAD_ENERGY] += dt * p_load
-        # -- mechanics: RK4 with the currents linear over the step
+                    squares = 0.0
+                    p_diode = 0.0
+                    for k in range(3):
+                        i_use[k] = sol[k]
+                        squares += sol[k] * sol[k]
+                        sgn = PATTERN_SIGN[pattern, k]
+                        if sgn != 0:
+                            p_diode += v_f * sgn * sol[k] + r_on * sol[k] * sol[k]
+                    bridge_energy[0] = dt * squares
+                    bridge_energy[1] = dt * p_diode
+                    bridge_energy[2] = dt * sol[3] * (sol[3] - battery) / r_load
+                    bridge_energy[3] = 0.0
+                else:
+                    v_cap, pattern = bridge_substeps(
+                        emf, i_old, v_cap, pattern, r_load, dt, circ, load, i_new, i_use, sol, b,
+                        i_start, bridge_energy,
+                    )  # fmt: skip
+                work[STATOR_COPPER_LOSS] += r_stator * bridge_energy[0]
+                work[CABLE_COPPER_LOSS] += r_cable * bridge_energy[0]
+                work[DIODE_LOSS] += bridge_energy[1]
+                work[LOAD_ENERGY] += bridge_energy[2]
+                work[NUMERICAL_DISSIPATION] += bridge_energy[3]
+        # -- mechanics: RK4 with the step-mean currents of the circuit step, so that the PTO
+        # work is the circuit's EMF work -sum_k i_k (lambda_k(z_new) - lambda_k(z))
         if prescribed:
             # Simpson's rule on the prescribed motion: the same weights as RK4
             p_pto = 0.0
             for s in range(3):
                 zs, vs = motion_z[2 * step + s], motion_v[2 * step + s]
-                theta = 0.5 * s
                 flux_linkage_gradient(zs, gen, grad)
                 f_pto = -damping * vs
                 for k in range(3):
-                    f_pto += grad[k] * (i_old[k] + theta * (i_new[k] - i_old[k]))
+                    f_pto += grad[k] * i_use[k]
                 p_pto += (1.0 if s != 1 else 4.0) * (-f_pto * vs)
             work[PTO_WORK] += w6 * p_pto
             z, v = motion_z[2 * step + 2], motion_v[2 * step + 2]
         else:
             for s in range(4):
                 if s == 0:
-                    zs, vs, f_e, theta = z, v, f0, 0.0
+                    zs, vs, f_e = z, v, f0
                     for i in range(n):
                         xs[i + 1] = x[i]
                 else:
                     h = dt if s == 3 else 0.5 * dt
-                    theta = 1.0 if s == 3 else 0.5
                     zs = z + h * rate[s - 1, 0]
                     vs = v + h * rate[s - 1, 1]
                     f_e = f_next if s == 3 else fh
@@ -325,7 +465,7 @@ def wave_to_wire_run(
                         for k in range(3):
                             grad[k] = grad0[k]
                     for k in range(3):
-                        f_pto += grad[k] * (i_old[k] + theta * (i_new[k] - i_old[k]))
+                        f_pto += grad[k] * i_use[k]
                 f_x = _extra_force(zs, vs, mech)
                 rate[s, 0] = vs
                 rate[s, 1] = (f_e - stiffness * zs - f_rad + f_pto + f_x) / inertia
@@ -346,6 +486,12 @@ def wave_to_wire_run(
             phase0 = gen.wavenumber * z + gen.initial_phase
             s_ref, c_ref = np.sin(phase0), np.cos(phase0)
             flux_linkage_gradient_near(z, z, s_ref, c_ref, gen, grad0)
+            # EMF work of the step along the motion taken: exactly what the RK4 mechanics
+            # integrate as PTO work, up to its quadrature error
+            flux_linkage_from_phase(s_ref, c_ref, z, gen, lam_end)
+            for k in range(3):
+                work[EMF_WORK] -= (lam_end[k] - lam0[k]) * i_use[k]
+                lam0[k] = lam_end[k]
         if (step + 1) % record_every == 0:
             f_pto = -damping * v
             if generator:

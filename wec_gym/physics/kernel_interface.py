@@ -63,6 +63,7 @@ SERIES = (
 WORK_TERMS = (
     "excitation_work", "radiated_energy", "pto_work", "extra_work", "emf_work",
     "stator_copper_loss", "cable_copper_loss", "diode_loss", "load_energy",
+    "numerical_dissipation",
 )  # fmt: skip
 N_SERIES = len(SERIES)
 N_WORK = len(WORK_TERMS)
@@ -90,6 +91,7 @@ STATOR_COPPER_LOSS = _W["stator_copper_loss"]
 CABLE_COPPER_LOSS = _W["cable_copper_loss"]
 DIODE_LOSS = _W["diode_loss"]
 LOAD_ENERGY = _W["load_energy"]
+NUMERICAL_DISSIPATION = _W["numerical_dissipation"]
 #: The work integrals of the mechanics (RK4 stage powers), in this order from column 0.
 N_MECHANICAL_WORK = 4
 assert WORK_TERMS[:N_MECHANICAL_WORK] == (

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .circuit import PATTERN_SIGN
+from .kernel import BRIDGE_SUBSTEPS
 from .kernel_interface import (
     CABLE_COPPER_LOSS,
     CAPACITOR_VOLTAGE,
@@ -23,6 +24,7 @@ from .kernel_interface import (
     LOAD_ENERGY,
     LOAD_RESISTIVE,
     N_MECHANICAL_WORK,
+    NUMERICAL_DISSIPATION,
     PTO_WORK,
     SERIES,
     STATOR_COPPER_LOSS,
@@ -131,12 +133,12 @@ def wave_to_wire_run_reference(
         f = -k_x * z - b_x * v - q_x * v * abs(v)
         return f - k_stop * (z - np.sign(z) * stop) if abs(z) > stop else f
 
-    def dc_side(scheme_factor: float, v_cap: float, r: float) -> tuple[float, float]:
-        """``i_dc = y V - j`` of the load for the midpoint (2) or backward Euler (1) step."""
+    def dc_side(scheme_factor: float, v_cap: float, r: float, h: float) -> tuple[float, float]:
+        """``i_dc = y V - j`` of the load for a midpoint (2) or backward Euler (1) step of h."""
         y_dc, j_dc = 1.0 / r, 0.0
         if load_kind != LOAD_RESISTIVE:
-            y_dc += scheme_factor * cap / dt
-            j_dc += scheme_factor * cap * v_cap / dt
+            y_dc += scheme_factor * cap / h
+            j_dc += scheme_factor * cap * v_cap / h
         if load_kind == LOAD_BATTERY:
             j_dc += source / r
         return y_dc, j_dc
@@ -145,64 +147,93 @@ def wave_to_wire_run_reference(
     x = y[2:].copy()
     i_now = elec[:3].copy()
     v_cap, pattern = elec[CAPACITOR_VOLTAGE], int(elec[CONDUCTION_PATTERN])
+
+    def flux(z: float) -> FloatArray:
+        """``lambda_k(z)`` [Wb] of the three phases, straight from the model."""
+        amplitude, wavenumber, theta0, l_stator, l_translator = gen
+        upper, lower = z + l_translator / 2, z - l_translator / 2
+        overlap = max(0.0, min(upper, l_stator / 2) - max(lower, -l_stator / 2))
+        phase = wavenumber * z + theta0 - 2 * np.pi * np.arange(3) / 3
+        return amplitude * overlap / min(l_stator, l_translator) * np.sin(phase)
+
+    def bridge_substep(emf, i_start, v_start, pattern, r, h, midpoint):
+        """One midpoint or backward-Euler step of ``h``: ``(pattern, sol, i_end, v_end,
+        consistent)``."""
+        factor = 2.0 if midpoint else 1.0
+        l_eff = factor * inductance / h
+        g = 1.0 / (l_eff + r_stator + r_cable + r_on)
+        y_dc, j_dc = dc_side(factor, v_start, r, h)
+        new_pattern, sol = bridge_step(emf + l_eff * i_start, g, v_f, y_dc, j_dc, pattern)
+        has_cap = load_kind != LOAD_RESISTIVE
+        if not midpoint:
+            return new_pattern, sol, sol[:3].copy(), (sol[3] if has_cap else v_start), True
+        i_end = 2 * sol[:3] - i_start
+        sign = PATTERN_SIGN[new_pattern]
+        consistent = not (
+            new_pattern != pattern
+            or np.any(sign * i_end < 0)
+            or np.any((sign == 0) & (i_end != 0))
+        )
+        return new_pattern, sol, i_end, (2 * sol[3] - v_start if has_cap else v_start), consistent
+
+    lam0 = flux(z) if generator else np.zeros(3)
+    source_e = source if load_kind == LOAD_BATTERY else 0.0
     for step in range(n_steps):
         t = (step0 + step) * dt
         r = resistance[step] if resistance.size > 1 else resistance[0]
         i_old = i_now.copy()
         if prescribed:
-            z_mid, v_mid = motion_z[2 * step + 1], motion_v[2 * step + 1]
-            z_end, v_end = motion_z[2 * step + 2], motion_v[2 * step + 2]
+            z_end = motion_z[2 * step + 2]
         else:
             f_pto = -damping * v + grad(z, gen) @ i_old
             a0 = (forcing(t) - stiffness * z - ss_c @ x + f_pto + extra_force(z, v)) / inertia
-            z_mid, v_mid = z + dt / 2 * v + dt**2 / 8 * a0, v + dt / 2 * a0
-            z_end, v_end = z + dt * v + dt**2 / 2 * a0, v + dt * a0
-        p_load = 0.0
+            z_end = z + dt * v + dt**2 / 2 * a0
+        i_use = np.zeros(3)
         if generator:
-            emf = -grad(z_mid, gen) * v_mid
-            l_eff = 2 * inductance / dt
-            b = emf + l_eff * i_old
+            emf = -(flux(z_end) - lam0) / dt  # step-mean EMF of the predicted motion
             if load_kind == LOAD_AC:
+                l_eff = 2 * inductance / dt
+                b = emf + l_eff * i_old
                 i_use = (b - b.mean()) / (l_eff + r_stator + r_cable + ac_factor * r)
                 i_now = 2 * i_use - i_old
-                p_load = ac_factor * r * np.sum(i_use**2)
+                sq = dt * np.sum(i_use**2)
+                work[LOAD_ENERGY] += ac_factor * r * sq
             else:
-                g = 1.0 / (l_eff + r_stator + r_cable + r_on)
-                new_pattern, sol = bridge_step(b, g, v_f, *dc_side(2.0, v_cap, r), pattern)
-                i_trial = 2 * sol[:3] - i_old
-                sign = PATTERN_SIGN[new_pattern]
-                switching = (
-                    new_pattern != pattern
-                    or np.any(sign * i_trial < 0)
-                    or np.any((sign == 0) & (i_trial != 0))
+                pattern_1, sol, i_end, v_end, consistent = bridge_substep(
+                    emf, i_old, v_cap, pattern, r, dt, True
                 )
-                if switching:
-                    emf = -grad(z_end, gen) * v_end
-                    l_eff = inductance / dt
-                    b = emf + l_eff * i_old
-                    g = 1.0 / (l_eff + r_stator + r_cable + r_on)
-                    new_pattern, sol = bridge_step(b, g, v_f, *dc_side(1.0, v_cap, r), new_pattern)
-                    i_now = sol[:3].copy()
-                    if load_kind != LOAD_RESISTIVE:
-                        v_cap = sol[3]
-                else:
-                    i_now = i_trial
-                    if load_kind != LOAD_RESISTIVE:
-                        v_cap = 2 * sol[3] - v_cap
-                pattern = new_pattern
-                i_use, v_step = sol[:3], sol[3]
-                p_load = v_step * (v_step - (source if load_kind == LOAD_BATTERY else 0.0)) / r
-                sign = PATTERN_SIGN[pattern]
-                work[DIODE_LOSS] += dt * np.sum(
-                    np.abs(sign) * (v_f * sign * i_use + r_on * i_use**2)
-                )
-            work[EMF_WORK] += dt * emf @ i_use
-            work[STATOR_COPPER_LOSS] += dt * r_stator * np.sum(i_use**2)
-            work[CABLE_COPPER_LOSS] += dt * r_cable * np.sum(i_use**2)
-            work[LOAD_ENERGY] += dt * p_load
+                n_sub = 1 if consistent else BRIDGE_SUBSTEPS
+                h = dt / n_sub
+                i_start, sq = i_old, 0.0
+                for _ in range(n_sub):
+                    if n_sub > 1:
+                        pattern_1, sol, i_end, v_end, consistent = bridge_substep(
+                            emf, i_start, v_cap, pattern, r, h, True
+                        )
+                        if not consistent:
+                            pattern_1, sol, i_end, v_end, _ = bridge_substep(
+                                emf, i_start, v_cap, pattern_1, r, h, False
+                            )
+                            work[NUMERICAL_DISSIPATION] += (
+                                0.5 * inductance * np.sum((i_end - i_start) ** 2)
+                                + 0.5 * cap * (v_end - v_cap) ** 2
+                            )
+                    pattern = pattern_1
+                    mean_i, mean_v = sol[:3], sol[3]
+                    sign = PATTERN_SIGN[pattern]
+                    work[DIODE_LOSS] += h * np.sum(
+                        np.abs(sign) * (v_f * sign * mean_i + r_on * mean_i**2)
+                    )
+                    work[LOAD_ENERGY] += h * mean_v * (mean_v - source_e) / r
+                    sq += h * np.sum(mean_i**2)
+                    i_use = i_use + mean_i / n_sub
+                    i_start, v_cap = i_end, v_end
+                i_now = i_start
+            work[STATOR_COPPER_LOSS] += r_stator * sq
+            work[CABLE_COPPER_LOSS] += r_cable * sq
 
-        def current(theta, i_old=i_old, i_now=i_now):
-            return i_old + theta * (i_now - i_old)
+        def current(theta, i_use=i_use):
+            return i_use  # the circuit step's mean current, held over the step
 
         if prescribed:
             zs, vs = motion_z[2 * step : 2 * step + 3], motion_v[2 * step : 2 * step + 3]
@@ -231,9 +262,13 @@ def wave_to_wire_run_reference(
             stage = stage + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             work[:N_MECHANICAL_WORK] += dt / 6 * (p1 + 2 * p2 + 2 * p3 + p4)
             z, v, x = stage[0], stage[1], stage[2:]
+        if generator:
+            lam_new = flux(z)
+            work[EMF_WORK] -= (lam_new - lam0) @ i_use
+            lam0 = lam_new
         if (step + 1) % record_every == 0:
             g_end = grad(z, gen)
-            v_dc = i_dc = 0.0
+            v_dc = i_dc = p_load = 0.0
             if generator and load_kind != LOAD_AC:
                 i_dc = float(np.sum(i_now[PATTERN_SIGN[pattern] == 1]))
                 if load_kind == LOAD_RESISTIVE:

@@ -65,6 +65,7 @@ POWER_KINDS = {
     "stator_copper_loss": "stator_copper_loss",
     "cable_copper_loss": "cable_copper_loss",
     "diode_loss": "diode_loss",
+    "numerical_dissipation": "numerical_dissipation",
     "load": "load_energy",
 }
 
@@ -195,7 +196,7 @@ class SimulationResult:
             One of ``POWER_KINDS``: ``"load"`` (into the load), ``"mechanical"`` (= ``"pto"``,
             absorbed by the PTO), ``"excitation"``, ``"radiated"``, ``"extra"``, ``"emf"``
             (electrical at the generator EMF), ``"stator_copper_loss"``,
-            ``"cable_copper_loss"``, ``"diode_loss"``.
+            ``"cable_copper_loss"``, ``"diode_loss"``, ``"numerical_dissipation"``.
         t_start, t_end : float
             Averaging window [s]; snapped to the record times.
         """
@@ -210,7 +211,9 @@ class SimulationResult:
 
         Input: ``excitation_work + extra_work``. Sinks: ``radiated_energy``,
         ``mechanical_energy_change`` and, for the generator, ``stator_copper_loss``,
-        ``cable_copper_loss``, ``diode_loss``, ``load_energy`` and
+        ``cable_copper_loss``, ``diode_loss``, ``load_energy``,
+        ``numerical_dissipation`` (what the backward-Euler steps at diode commutations
+        dissipate: ``L/2 |i_new - i_old|^2 + C/2 (V_new - V_old)^2`` each) and
         ``electrical_energy_change``; for a damper, ``pto_work``. ``residual`` is input
         minus sinks, zero up to the scheme's error. ``pto_work`` (mechanical) and
         ``emf_work`` (electrical at the EMF) are reported for the generator too. Under a
@@ -233,6 +236,7 @@ class SimulationResult:
                     "cable_copper_loss",
                     "diode_loss",
                     "load_energy",
+                    "numerical_dissipation",
                     "electrical_energy_change",
                 )
             )

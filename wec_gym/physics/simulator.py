@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm.auto import tqdm
 
 from .assembly import plant_model, radiation_model
-from .checks import require_time_step, steps_per_interval
+from .checks import require_in_range, require_time_step, steps_per_interval
 from .circuit import ACResistiveLoad
 from .config import GeneratorPTO, WECConfig
 from .kernel import control_interval, heave_run_convolution, wave_to_wire_run
@@ -44,6 +44,7 @@ from .kernel_reference import control_interval_reference, wave_to_wire_run_refer
 from .radiation import impulse_response
 from .results import Drive, PTOKind, SimulationResult
 from .signals import HermiteTable, cosine_ramp
+from .stability import MotionGuard, _suspects, check_time_step
 from .waves import Wave, WaveComponents
 
 __all__ = [
@@ -128,8 +129,8 @@ class PrescribedMotion:
 
 def _check_step(duration: float, dt: float, record_dt: float | None) -> int:
     require_time_step("dt", dt)
-    if not (np.isfinite(duration) and dt <= duration <= 1e6):
-        raise ValueError(f"duration must be in [dt, 1e6] s; got {duration!r}")
+    require_in_range("duration", duration, 0.0, 1e6, unit="s")
+    steps_per_interval("duration", duration, "dt", dt)
     return 1 if record_dt is None else steps_per_interval("record_dt", record_dt, "dt", dt)
 
 
@@ -290,17 +291,20 @@ class Simulator:
         _check_step(max(horizon, dt), dt, None)
         if backend not in ("numba", "python"):
             raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
-        for name, value in (
-            ("initial_position", initial_position),
-            ("initial_velocity", initial_velocity),
-            ("amplitude_rate", amplitude_rate),
+        require_in_range("horizon", horizon, 0.0, 1e6, unit="s")
+        for name, value, unit in (
+            ("initial_position", initial_position, "m"),
+            ("initial_velocity", initial_velocity, "m/s"),
+            ("amplitude_rate", amplitude_rate, "1/s"),
         ):
-            if not np.isfinite(value):
-                raise ValueError(f"{name} must be finite; got {value!r}")
+            require_in_range(name, value, -np.inf, np.inf, unit=unit)
+        if ramp_duration is not None:
+            require_in_range("ramp_duration", ramp_duration, 0.0, 1e6, low_open=False, unit="s")
         self.config = config
         self.dt = float(dt)
         self.motion = wave if isinstance(wave, PrescribedMotion) else None
         if isinstance(wave, Wave):
+            wave.check_depth(config.buoy.water_depth)
             components = wave.components(rng)
             ramp = 2.0 * wave.peak_period if ramp_duration is None else float(ramp_duration)
             if not (np.isfinite(ramp) and ramp >= 0.0):
@@ -342,6 +346,9 @@ class Simulator:
         last[POSITION], last[VELOCITY] = initial_position, initial_velocity
         last[PTO_FORCE] = -pto.damping * initial_velocity
         last[DC_VOLTAGE] = self.initial_dc_voltage
+        if self.motion is None:
+            check_time_step(config, self.model, self.dt)
+        self._guard = MotionGuard(config, self.model, self.plant_state)
 
     # ---------------------------------------------------------------- wave tables
     def _envelope(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -432,7 +439,12 @@ class Simulator:
             and math.isfinite(self.plant_state.electrical[3])
             and math.isfinite(self.plant_state.work[PTO_WORK])
         ):
-            raise FloatingPointError(f"the simulation diverged before t = {self.time:g} s")
+            raise FloatingPointError(
+                f"the simulation diverged before t = {self.time:g} s. Likely cause: "
+                f"{_suspects(self.config) or 'a time step too long for this converter'}"
+            )
+        if self.motion is None:
+            self._guard.check(self.plant_state, self.time)
 
     def _motion(self, n_steps: int) -> PrescribedMotionTable:
         if self.motion is None:
@@ -591,6 +603,8 @@ def simulate(
     -------
     SimulationResult
     """
+    if not isinstance(config, WECConfig):
+        raise TypeError(f"config must be a WECConfig; got {type(config).__name__}")
     record_every = _check_step(duration, dt, record_dt)
     if radiation not in ("state-space", "convolution"):
         raise ValueError(f"radiation must be 'state-space' or 'convolution'; got {radiation!r}")
