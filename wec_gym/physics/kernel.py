@@ -22,9 +22,11 @@ by construction:
    ``e_k = -(lambda_k(z_end) - lambda_k(z)) / dt`` of the motion predicted from the
    step's start, and advanced by one implicit-midpoint step; where that step would leave
    a diode conducting backwards (a commutation, or ringing after a resistance jump), by
+   one backward-Euler step (L-stable) if it dissipates numerically at most
+   :data:`BACKWARD_EULER_TOLERANCE` of the step's EMF energy, else by
    :data:`BRIDGE_SUBSTEPS` sub-steps, each midpoint where consistent and backward Euler
-   (L-stable) where a diode commutates, the latter's numerical dissipation
-   ``L/2 |Delta i|^2 + C/2 (Delta V)^2`` booked as ``numerical_dissipation``;
+   where a diode commutates; backward Euler's numerical dissipation
+   ``L/2 |Delta i|^2 + C/2 (Delta V)^2`` is booked as ``numerical_dissipation``;
 2. the mechanics advance by RK4 with the circuit step's mean currents held over the
    step, so that the PTO work they integrate is ``-sum_k i_k (lambda_k(z_new) -
    lambda_k(z))``, which is also what the EMF work books, along the motion taken.
@@ -114,8 +116,12 @@ def _extra_force(z, v, mech):  # pragma: no cover - jit
     return f
 
 
-#: Sub-steps of a circuit step in which the bridge's midpoint step is not consistent.
+#: Sub-steps of a circuit step in which the bridge's midpoint step is not consistent and
+#: one backward-Euler step would dissipate too much.
 BRIDGE_SUBSTEPS = 8
+#: Share of the EMF energy of a step that one backward-Euler step may dissipate
+#: numerically before the step is resolved in sub-steps instead.
+BACKWARD_EULER_TOLERANCE = 1e-3
 
 
 @nb.njit(cache=True, inline="always", fastmath=FASTMATH)
@@ -187,11 +193,13 @@ def bridge_substeps(
     """Advance phases, diode bridge and DC load over one step ``dt`` [s] at a constant EMF.
 
     Called where one implicit-midpoint step of ``dt`` (second order and
-    energy-consistent) would leave its conduction pattern inconsistent: it takes
+    energy-consistent) would leave its conduction pattern inconsistent: one
+    backward-Euler step (L-stable, no reverse current) where that dissipates at most
+    :data:`BACKWARD_EULER_TOLERANCE` of the step's EMF energy, else
     :data:`BRIDGE_SUBSTEPS` sub-steps, each a midpoint step where that is consistent and
-    backward Euler (L-stable, no reverse current) where a diode commutates. Resolving the commutation in sub-steps keeps
-    what backward Euler dissipates numerically small, and that is booked:
-    ``L/2 |i_end - i_start|^2 + C/2 (V_end - V_start)^2`` per backward-Euler sub-step.
+    backward Euler where a diode commutates. Resolving the commutation in sub-steps
+    keeps what backward Euler dissipates numerically small, and that is booked:
+    ``L/2 |i_end - i_start|^2 + C/2 (V_end - V_start)^2`` per backward-Euler (sub-)step.
 
     Parameters
     ----------
@@ -217,6 +225,21 @@ def bridge_substeps(
     (float, int)
         Capacitor voltage [V] and conduction pattern at the step's end.
     """
+    # one backward-Euler step of dt first: enough where it dissipates little
+    new_pattern, v_end, _ = _bridge_substep(
+        emf, i_old, v_cap, pattern, r_load, dt, False, circ, load, i_new, sol, b
+    )
+    lost = 0.5 * load.capacitance * (v_end - v_cap) ** 2
+    through = 0.0
+    for k in range(3):
+        lost += 0.5 * circ.phase_inductance * (i_new[k] - i_old[k]) ** 2
+        through += abs(emf[k] * sol[k]) * dt
+    if lost <= BACKWARD_EULER_TOLERANCE * through:
+        for k in range(3):
+            i_mean[k] = sol[k]
+        _bridge_energy(sol, new_pattern, r_load, dt, circ, load, energy, True)
+        energy[3] = lost
+        return v_end, new_pattern
     h = dt / BRIDGE_SUBSTEPS
     for k in range(3):
         i_start[k] = i_old[k]

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .circuit import PATTERN_SIGN
-from .kernel import BRIDGE_SUBSTEPS
+from .kernel import BACKWARD_EULER_TOLERANCE, BRIDGE_SUBSTEPS
 from .kernel_interface import (
     CABLE_COPPER_LOSS,
     CAPACITOR_VOLTAGE,
@@ -203,6 +203,15 @@ def wave_to_wire_run_reference(
                     emf, i_old, v_cap, pattern, r, dt, True
                 )
                 n_sub = 1 if consistent else BRIDGE_SUBSTEPS
+                if not consistent:  # one backward-Euler step, if it dissipates little
+                    pattern_1, sol, i_end, v_end, _ = bridge_substep(
+                        emf, i_old, v_cap, pattern, r, dt, False
+                    )
+                    lost = 0.5 * inductance * np.sum((i_end - i_old) ** 2)
+                    lost += 0.5 * cap * (v_end - v_cap) ** 2
+                    if lost <= BACKWARD_EULER_TOLERANCE * dt * np.sum(np.abs(emf * sol[:3])):
+                        n_sub = 1
+                        work[NUMERICAL_DISSIPATION] += lost
                 h = dt / n_sub
                 i_start, sq = i_old, 0.0
                 for _ in range(n_sub):
