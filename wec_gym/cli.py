@@ -4,7 +4,8 @@
 power summary and writes the time series (netCDF or CSV) and a plot; ``optimize`` and
 ``sweep`` search the best constant load; ``reproduce`` writes the seed-study page;
 ``bem`` computes the hydrodynamic dataset of a cylinder with Capytaine (the ``bem``
-extra, imported only when the command runs).
+extra, imported only when the command runs); ``train`` trains an SB3 load controller
+and ``benchmark`` scores controllers against the golden-section optimum.
 """
 
 from __future__ import annotations
@@ -197,6 +198,23 @@ def build_parser() -> argparse.ArgumentParser:
                      help="irregular-wave run [s]")  # fmt: skip
     rep.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     _add_bem_parser(sub)
+    from training.benchmark_cli import add_arguments as add_benchmark_arguments
+    from training.cli import add_arguments as add_train_arguments
+
+    add_train_arguments(
+        sub.add_parser(
+            "train",
+            help="train a PPO, SAC or recurrent PPO load controller into a run directory",
+            formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        )
+    )
+    add_benchmark_arguments(
+        sub.add_parser(
+            "benchmark",
+            help="score the shipped policies and the baselines on the same held-out waves",
+            formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        )
+    )
     return parser
 
 
@@ -606,6 +624,20 @@ def _reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    """``wec-gym train``: an SB3 load controller (see :mod:`training.train`)."""
+    from training.cli import run
+
+    return run(args)
+
+
+def _benchmark(args: argparse.Namespace) -> int:
+    """``wec-gym benchmark``: every controller on the same held-out waves."""
+    from training.benchmark_cli import run
+
+    return run(args)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wec-gym`` console script.
 
@@ -619,6 +651,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "sweep": _sweep,
         "bem": _bem,
         "reproduce": _reproduce,
+        "train": _train,
+        "benchmark": _benchmark,
     }
     try:
         return commands[args.command](args)

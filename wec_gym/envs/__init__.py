@@ -16,6 +16,8 @@ from .wrappers import SeaStateObservation
 __all__ = [
     "ENV_ID",
     "OBSERVABLES",
+    "SCATTER_ENV_ID",
+    "TRAINING_SCATTER",
     "EnvConfig",
     "Observable",
     "ObservationLayout",
@@ -29,17 +31,30 @@ __all__ = [
 ]
 
 ENV_ID = "wec_gym/WaveToWire-v0"
+#: The generalist's env: a sea state drawn at every reset from :data:`TRAINING_SCATTER`.
+SCATTER_ENV_ID = "wec_gym/WaveToWireScatter-v0"
+#: The generalist's training scatter: Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 5-11 s,
+#: equally weighted (inside the shipped sweep's grid, every one below the breaking
+#: steepness).
+TRAINING_SCATTER = SeaStateDistribution.scatter(Hs=(0.5, 1.0, 2.0, 3.0), Tp=(5.0, 7.0, 9.0, 11.0))
 #: Default episode length in control steps: 300 s at ctrl_dt = 0.25 s.
 MAX_EPISODE_STEPS = 1200
 
 
 def register() -> None:
-    """Register ``wec_gym/WaveToWire-v0`` with Gymnasium, once."""
+    """Register ``wec_gym/WaveToWire-v0`` and ``wec_gym/WaveToWireScatter-v0``, once."""
     if ENV_ID not in gym.registry:
         gym.register(
             id=ENV_ID,
             entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
+        )
+    if SCATTER_ENV_ID not in gym.registry:
+        gym.register(
+            id=SCATTER_ENV_ID,
+            entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
+            max_episode_steps=MAX_EPISODE_STEPS,
+            kwargs={"sea_state": TRAINING_SCATTER},
         )
 
 

@@ -1,0 +1,112 @@
+"""Training: complete run directories, resume, Ctrl-C, and the rl-baselines3-zoo format."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from training.train import load_hyperparams, parse_overrides, train
+
+TINY_ENV = {"warmup": 10.0, "episode_duration": 30.0}
+RUN_FILES = {
+    "model.zip", "best_model.zip", "vecnormalize.pkl", "config.json", "learning_curve.csv",
+    "learning_curve.png", "checkpoints",
+}  # fmt: skip
+
+
+def _tiny(algo, run_dir, timesteps, **kwargs):
+    overrides = {
+        "ppo": {"n_envs": 2, "n_steps": 64, "batch_size": 64, "n_epochs": 1},
+        "sac": {"learning_starts": 64, "batch_size": 32, "train_freq": 4},
+        "recurrentppo": {"n_envs": 2, "n_steps": 64, "batch_size": 64, "n_epochs": 1},
+    }
+    return train(
+        algo, run_dir=run_dir, overrides=overrides[algo], env_kwargs=TINY_ENV,
+        total_timesteps=timesteps, eval_seeds=(900,), eval_freq=128, checkpoint_freq=128,
+        progress=False, **kwargs,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "recurrentppo"])
+def test_a_short_run_writes_a_complete_run_directory(algo, tmp_path):
+    if algo == "recurrentppo":
+        pytest.importorskip("sb3_contrib")
+    run = _tiny(algo, tmp_path / algo, 256)
+    assert RUN_FILES <= {p.name for p in run.iterdir()}
+    config = json.loads((run / "config.json").read_text())
+    assert config["algo"] == algo and config["total_timesteps"] == 256
+    assert config["env_config"]["warmup"] == 10.0 and config["package_version"]
+    assert config["hyperparams"]["gamma"] == 0.9
+    rows = (run / "learning_curve.csv").read_text().splitlines()
+    assert rows[0].startswith("timesteps,mean_load_power") and len(rows) >= 3
+    assert float(rows[-1].split(",")[1]) > 0.0  # W delivered on the held-out wave
+
+
+def test_a_resumed_run_continues_its_step_count(tmp_path):
+    from stable_baselines3 import PPO
+
+    run = _tiny("ppo", tmp_path / "run", 256)
+    with pytest.raises(FileExistsError, match="resume"):
+        _tiny("ppo", run, 512)
+    _tiny("ppo", run, 512, resume=True)
+    assert PPO.load(run / "model.zip").num_timesteps == 512
+    curve = (run / "learning_curve.csv").read_text().splitlines()[1:]
+    assert float(curve[-1].split(",")[0]) == 512 and len(curve) >= 4  # earlier rows kept
+
+
+def test_ctrl_c_leaves_a_loadable_checkpoint(tmp_path):
+    """SIGINT during learn: the command saves a checkpoint and says how to resume."""
+    run = tmp_path / "run"
+    command = [
+        sys.executable, "-c",
+        "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler);"
+        "from wec_gym.cli import main; sys.exit(main(sys.argv[1:]))",
+        "train", "--algo", "ppo", "--timesteps", "100000", "--run-dir", str(run),
+        "--set", "n_envs=2", "n_steps=64", "batch_size=64", "n_epochs=1",
+        "--env-kwargs", "warmup=10.0", "episode_duration=30.0", "--eval-seeds", "900",
+        "--eval-freq", "256", "--checkpoint-freq", "256", "--no-progress",
+    ]  # fmt: skip
+    proc = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (run / "checkpoints" / "state.json").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    os.kill(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "--resume" in err
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run / "checkpoints" / "model.zip")
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    assert 0 < state["num_timesteps"] <= model.num_timesteps < 100000
+
+
+def test_hyperparameter_files_and_overrides():
+    hp = load_hyperparams("ppo", "wec_gym/WaveToWire-v0")
+    assert hp["policy"] == "MlpPolicy" and hp["gamma"] == 0.9 and hp["normalize"] is True
+    assert load_hyperparams("ppo", "wec_gym/WaveToWireScatter-v0")["n_timesteps"] > 0
+    assert parse_overrides(["gamma=0.95", "net=[64, 64]"]) == {"gamma": 0.95, "net": [64, 64]}
+    with pytest.raises(ValueError, match="key=value"):
+        parse_overrides(["gamma"])
+    with pytest.raises(ValueError, match="algo"):
+        load_hyperparams("dqn", "wec_gym/WaveToWire-v0")
+    with pytest.raises(ValueError, match="no entry for env_id"):
+        load_hyperparams("sac", "CartPole-v1")
+
+
+def test_the_zoo_hyperparameter_file_trains_through_rl_zoo3(tmp_path):
+    pytest.importorskip("rl_zoo3")
+    conf = Path(__file__).parents[1] / "training" / "hyperparams" / "ppo.yml"
+    out = subprocess.run(
+        [sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "wec_gym/WaveToWire-v0",
+         "--gym-packages", "wec_gym", "-conf", str(conf), "-n", "256", "--eval-freq", "-1",
+         "--log-folder", str(tmp_path), "--hyperparams", "n_envs:2", "n_steps:64",
+         "batch_size:64", "--env-kwargs", "warmup:10.0", "episode_duration:30.0"],
+        capture_output=True, text=True, timeout=300, check=False,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert list(tmp_path.glob("ppo/wec_gym-WaveToWire-v0_1/*.zip"))

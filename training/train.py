@@ -1,0 +1,428 @@
+"""Training of stable-baselines3 load controllers, one run directory per run.
+
+A run reads the algorithm's hyperparameters from a YAML file in rl-baselines3-zoo's
+format (``training/hyperparams/<algo>.yml``, keyed by env id), applies overrides
+(``--set key=value``), trains on vectorised copies of the env with observation and
+reward normalisation, evaluates on held-out wave seeds as it goes, keeps the best model
+by that evaluation, checkpoints, and resumes an interrupted run with its step count.
+
+A run directory holds:
+
+- ``model.zip`` (the last model), ``best_model.zip`` (best held-out evaluation) and
+  ``vecnormalize.pkl`` / ``best_vecnormalize.pkl`` (the normalisation statistics);
+- ``config.json``: algorithm, env id, the env config as a dict, hyperparameters, seed,
+  step budget, package version and git commit;
+- ``learning_curve.csv`` and ``learning_curve.png``: held-out mean load power against
+  env steps;
+- ``checkpoints/``: the latest checkpoint, from which ``resume=True`` continues;
+- ``tb/``: TensorBoard logs, when TensorBoard is installed.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+import wec_gym
+from wec_gym.envs import EnvConfig
+from wec_gym.evaluation import evaluate
+
+__all__ = [
+    "ALGORITHMS",
+    "DEFAULT_EVAL_SEEDS",
+    "HYPERPARAMS_DIR",
+    "load_hyperparams",
+    "parse_overrides",
+    "train",
+]
+
+#: Folder of the shipped hyperparameter files.
+HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
+#: Algorithms and the YAML file of each.
+ALGORITHMS = ("ppo", "sac", "recurrentppo")
+#: Wave seeds of the evaluations during training: held out from training (whose waves
+#: come from the training envs' own random streams) and from the benchmark's seeds.
+DEFAULT_EVAL_SEEDS = (900, 901, 902)
+#: rl-baselines3-zoo keys that are not arguments of the algorithm.
+_ZOO_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "frame_stack", "env_wrapper")
+
+
+def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> dict[str, Any]:
+    """The hyperparameters of ``algo`` for ``env_id`` from an rl-baselines3-zoo YAML file.
+
+    Parameters
+    ----------
+    algo : {"ppo", "sac", "recurrentppo"}
+        Algorithm.
+    env_id : str
+        Gymnasium id of the env (the YAML's top-level key).
+    path : str or Path, optional
+        The YAML file; default ``training/hyperparams/<algo>.yml``.
+    """
+    if algo not in ALGORITHMS:
+        raise ValueError(f"algo must be one of {ALGORITHMS}; got {algo!r}")
+    path = HYPERPARAMS_DIR / f"{algo}.yml" if path is None else Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"hyperparameter file {str(path)!r} does not exist")
+    with path.open() as f:
+        table = yaml.safe_load(f) or {}
+    if env_id not in table:
+        raise ValueError(
+            f"{str(path)!r} has no entry for env_id {env_id!r}; it has {sorted(table)}"
+        )
+    return dict(table[env_id])
+
+
+def parse_overrides(items: Sequence[str], name: str = "--set") -> dict[str, Any]:
+    """``["key=value", ...]`` as a dict, each value read as YAML (numbers, lists, ...)."""
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"{name} takes key=value; got {item!r}")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
+
+
+def _algorithm_class(algo: str) -> Any:
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO
+    if algo == "sac":
+        from stable_baselines3 import SAC
+
+        return SAC
+    try:
+        from sb3_contrib import RecurrentPPO
+    except ImportError:  # pragma: no cover - depends on the install
+        raise ImportError("recurrentppo needs sb3-contrib: pip install 'wec-gym[train]'") from None
+    return RecurrentPPO
+
+
+def _policy_kwargs(value: Any) -> dict[str, Any]:
+    """rl-baselines3-zoo writes policy_kwargs as a ``dict(...)`` string."""
+    if value is None:
+        return {}
+    if isinstance(value, Mapping):
+        return dict(value)
+    if isinstance(value, str):
+        import torch.nn as nn
+
+        parsed = eval(value, {"__builtins__": {}}, {"dict": dict, "nn": nn})
+        if not isinstance(parsed, dict):
+            raise ValueError(f"policy_kwargs must describe a dict; got {value!r}")
+        return parsed
+    raise ValueError(f"policy_kwargs must be a dict or a 'dict(...)' string; got {value!r}")
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
+            cwd=Path(__file__).parent, check=False,
+        )  # fmt: skip
+    except OSError:
+        return "unknown"
+    return out.stdout.strip() or "unknown"
+
+
+@dataclass
+class _Normalised:
+    """A Predictor of the model being trained, normalising observations as it does."""
+
+    model: Any
+    venv: Any
+    deterministic: bool = True
+
+    def predict(
+        self,
+        observation: Any,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[Any, Any]:
+        obs = self.venv.normalize_obs(np.asarray(observation)) if self.venv else observation
+        return self.model.predict(obs, state=state, episode_start=episode_start,
+                                  deterministic=True)  # fmt: skip
+
+
+def _make_callback(
+    run_dir: Path,
+    env_config: EnvConfig,
+    eval_seeds: Sequence[int],
+    eval_freq: int,
+    checkpoint_freq: int,
+    curve: list[dict[str, float]],
+) -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Callback(BaseCallback):  # type: ignore[misc]
+        """Held-out evaluation, best-model keeping and checkpoints, by env steps."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.best = max((row["mean_load_power"] for row in curve), default=-math.inf)
+            self.last_eval = curve[-1]["timesteps"] if curve else 0
+            self.last_checkpoint = self.last_eval
+            self.start = time.perf_counter()
+
+        def _on_step(self) -> bool:
+            n = self.model.num_timesteps
+            if n - self.last_eval >= eval_freq:
+                self.last_eval = n
+                _evaluate_and_keep(self.model, run_dir, env_config, eval_seeds, curve, self)
+            if n - self.last_checkpoint >= checkpoint_freq:
+                self.last_checkpoint = n
+                save_checkpoint(self.model, run_dir, curve)
+            return True
+
+    return Callback()
+
+
+def _evaluate_and_keep(
+    model: Any,
+    run_dir: Path,
+    env_config: EnvConfig,
+    eval_seeds: Sequence[int],
+    curve: list[dict[str, float]],
+    callback: Any,
+) -> None:
+    venv = model.get_env()
+    normaliser = venv if hasattr(venv, "normalize_obs") else None
+    result = evaluate(_Normalised(model, normaliser), env_config, eval_seeds)
+    power = float(result.mean_load_power.mean())
+    row = {
+        "timesteps": float(model.num_timesteps),
+        "mean_load_power": power,
+        "std_load_power": float(result.mean_load_power.std()),
+        "wall_time": time.perf_counter() - callback.start,
+    }
+    curve.append(row)
+    _write_curve(run_dir, curve)
+    if power > callback.best:
+        callback.best = power
+        model.save(run_dir / "best_model.zip")
+        if normaliser is not None:
+            normaliser.save(run_dir / "best_vecnormalize.pkl")
+    if callback.logger is not None:
+        callback.logger.record("eval/mean_load_power_W", power)
+
+
+def _write_curve(run_dir: Path, curve: list[dict[str, float]]) -> None:
+    path = run_dir / "learning_curve.csv"
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(
+            f, fieldnames=["timesteps", "mean_load_power", "std_load_power", "wall_time"]
+        )
+        writer.writeheader()
+        writer.writerows(curve)
+
+
+def plot_learning_curve(run_dir: str | Path) -> Path:
+    """Draw ``learning_curve.png`` from a run's ``learning_curve.csv``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    run_dir = Path(run_dir)
+    with (run_dir / "learning_curve.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    steps = np.array([float(r["timesteps"]) for r in rows])
+    power = np.array([float(r["mean_load_power"]) for r in rows])
+    spread = np.array([float(r["std_load_power"]) for r in rows])
+    fig = Figure(figsize=(6, 3.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.plot(steps, power / 1e3, marker="o", ms=3)
+    ax.fill_between(steps, (power - spread) / 1e3, (power + spread) / 1e3, alpha=0.2)
+    ax.set_xlabel("env steps")
+    ax.set_ylabel("held-out mean load power [kW]")
+    ax.set_title(run_dir.name)
+    ax.grid(alpha=0.3)
+    path = run_dir / "learning_curve.png"
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def save_checkpoint(model: Any, run_dir: Path, curve: list[dict[str, float]]) -> None:
+    """Write the latest checkpoint (model, normalisation, step count, curve)."""
+    folder = run_dir / "checkpoints"
+    folder.mkdir(exist_ok=True)
+    model.save(folder / "model.zip")
+    venv = model.get_env()
+    if hasattr(venv, "save"):
+        venv.save(str(folder / "vecnormalize.pkl"))
+    state = {"num_timesteps": int(model.num_timesteps), "curve": curve}
+    tmp = folder / "state.json.part"
+    tmp.write_text(json.dumps(state))
+    tmp.replace(folder / "state.json")
+
+
+def train(
+    algo: str,
+    env_id: str = "wec_gym/WaveToWire-v0",
+    *,
+    run_dir: str | Path,
+    hyperparams_file: str | Path | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    env_kwargs: Mapping[str, Any] | None = None,
+    total_timesteps: int | None = None,
+    seed: int = 0,
+    eval_seeds: Sequence[int] = DEFAULT_EVAL_SEEDS,
+    eval_freq: int = 20_000,
+    checkpoint_freq: int = 20_000,
+    resume: bool = False,
+    progress: bool = True,
+) -> Path:
+    """Train a load controller and write its run directory (see the module docstring).
+
+    Parameters
+    ----------
+    algo : {"ppo", "sac", "recurrentppo"}
+        Algorithm.
+    env_id : str
+        Gymnasium id of the env (``wec_gym/WaveToWire-v0``, ``wec_gym/WaveToWireScatter-v0``).
+    run_dir : str or Path
+        Where to write the run.
+    hyperparams_file : str or Path, optional
+        rl-baselines3-zoo YAML; default ``training/hyperparams/<algo>.yml``.
+    overrides : mapping, optional
+        Hyperparameters replacing the file's (``n_timesteps``, ``n_envs``, ``gamma``...).
+    env_kwargs : mapping, optional
+        Env arguments beyond the registered ones (fields of ``EnvConfig``).
+    total_timesteps : int, optional
+        Env steps to train; default the file's ``n_timesteps``.
+    seed : int
+        Seed of the algorithm and of the training envs' wave streams.
+    eval_seeds : sequence of int
+        Wave seeds of the held-out evaluations.
+    eval_freq, checkpoint_freq : int
+        Env steps between evaluations and between checkpoints.
+    resume : bool
+        Continue the run in ``run_dir`` from its latest checkpoint and step count.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    Path
+        The run directory.
+    """
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    run_dir = Path(run_dir)
+    hp = load_hyperparams(algo, env_id, hyperparams_file)
+    hp.update(overrides or {})
+    budget = int(hp.pop("n_timesteps", 1e5) if total_timesteps is None else total_timesteps)
+    hp.pop("n_timesteps", None)
+    if budget < 1:
+        raise ValueError(f"total_timesteps must be >= 1; got {budget}")
+    for name in ("eval_freq", "checkpoint_freq"):
+        value = locals()[name]
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1 env steps; got {value!r}")
+    policy = hp.pop("policy", "MlpPolicy")
+    n_envs = int(hp.pop("n_envs", 1))
+    normalize = hp.pop("normalize", False)
+    for key in ("frame_stack", "env_wrapper"):
+        if hp.pop(key, None) is not None:
+            raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
+    hp["policy_kwargs"] = _policy_kwargs(hp.get("policy_kwargs"))
+    spec = gym.spec(env_id)
+    env_config = EnvConfig(**{**(spec.kwargs or {}), **dict(env_kwargs or {})})
+    max_steps = env_config.episode_steps
+    config = {
+        "algo": algo,
+        "env_id": env_id,
+        "env_config": env_config.to_dict(),
+        "hyperparams": {
+            **hp,
+            "policy": policy,
+            "n_envs": n_envs,
+            "normalize": normalize,
+        },
+        "seed": int(seed),
+        "total_timesteps": budget,
+        "eval_seeds": [int(s) for s in eval_seeds],
+        "package_version": wec_gym.__version__,
+        "git_commit": _git_commit(),
+    }
+    checkpoint = run_dir / "checkpoints"
+    if resume:
+        if not (checkpoint / "state.json").is_file():
+            raise FileNotFoundError(f"run_dir {str(run_dir)!r} has no checkpoint to resume from")
+        recorded = json.loads((run_dir / "config.json").read_text())
+        for key in ("algo", "env_id", "env_config", "seed"):
+            if recorded[key] != config[key]:
+                raise ValueError(
+                    f"resume: {key} of the run in {str(run_dir)!r} is {recorded[key]!r}, "
+                    f"not {config[key]!r}"
+                )
+        config["total_timesteps"] = budget = max(budget, int(recorded["total_timesteps"]))
+    elif run_dir.exists() and any(run_dir.iterdir()):
+        raise FileExistsError(
+            f"run_dir {str(run_dir)!r} is not empty: pass resume=True (--resume) to continue "
+            "it, or another run_dir"
+        )
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
+
+    venv = make_vec_env(
+        env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
+        env_kwargs={**(spec.kwargs or {}), **dict(env_kwargs or {})},
+        wrapper_class=gym.wrappers.TimeLimit, wrapper_kwargs={"max_episode_steps": max_steps},
+    )  # fmt: skip
+    cls = _algorithm_class(algo)
+    curve: list[dict[str, float]] = []
+    tensorboard = _tensorboard_dir(run_dir)
+    if resume:
+        state = json.loads((checkpoint / "state.json").read_text())
+        curve = list(state["curve"])
+        if normalize:
+            venv = VecNormalize.load(str(checkpoint / "vecnormalize.pkl"), venv)
+        model = cls.load(checkpoint / "model.zip", env=venv, tensorboard_log=tensorboard)
+        model.num_timesteps = int(state["num_timesteps"])
+    else:
+        if normalize:
+            options = normalize if isinstance(normalize, Mapping) else {}
+            venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
+        model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
+    callback = _make_callback(run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve)
+    remaining = budget - int(model.num_timesteps)
+    try:
+        if remaining > 0:
+            model.learn(
+                remaining, callback=callback, reset_num_timesteps=not resume,
+                progress_bar=progress, tb_log_name=algo,
+            )  # fmt: skip
+    except KeyboardInterrupt:
+        save_checkpoint(model, run_dir, curve)
+        raise
+    if not curve or curve[-1]["timesteps"] < model.num_timesteps:
+        _evaluate_and_keep(model, run_dir, env_config, eval_seeds, curve, callback)
+    save_checkpoint(model, run_dir, curve)
+    model.save(run_dir / "model.zip")
+    if normalize:
+        model.get_env().save(str(run_dir / "vecnormalize.pkl"))
+    plot_learning_curve(run_dir)
+    return run_dir
+
+
+def _tensorboard_dir(run_dir: Path) -> str | None:
+    try:
+        import tensorboard  # noqa: F401
+    except ImportError:
+        return None
+    return str(run_dir / "tb")
