@@ -168,3 +168,19 @@ def test_render_leaves_the_matplotlib_backend_alone():
     frame = env.render()
     assert frame is not None and frame.ndim == 3 and frame.shape[2] == 3
     assert matplotlib.get_backend() == before
+
+
+def test_regular_sea_draws_a_phase_per_seed_and_round_trips():
+    from wec_gym.envs import RegularSea
+
+    cfg = EnvConfig(sea_state=RegularSea(amplitude=0.4, omega=0.8), **FAST)
+    assert EnvConfig.from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg
+    env = WaveToWireEnv(env_config=cfg)
+    first = [env.reset(seed=s)[0][0] for s in (0, 1, 0)]
+    assert first[0] == first[2] and first[0] != first[1]  # same seed, same phase
+    sea = env.reset(seed=3)[1]["sea_state"]
+    assert (sea.Hs, sea.Tp) == (pytest.approx(0.8), pytest.approx(2 * np.pi / 0.8))
+    with pytest.raises(ValueError, match="amplitude|omega|steep"):
+        RegularSea(amplitude=15.0, omega=0.8)
+    with pytest.raises(ValueError, match="omega"):
+        RegularSea(amplitude=0.001, omega=20.0)

@@ -168,7 +168,7 @@ def _make_callback(
 ) -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
-    class Callback(BaseCallback):  # type: ignore[misc]
+    class Callback(BaseCallback):
         """Held-out evaluation, best-model keeping and checkpoints, by env steps."""
 
         def __init__(self) -> None:
@@ -382,7 +382,7 @@ def train(
     venv = make_vec_env(
         env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
         env_kwargs={**(spec.kwargs or {}), **dict(env_kwargs or {})},
-        wrapper_class=gym.wrappers.TimeLimit, wrapper_kwargs={"max_episode_steps": max_steps},
+        wrapper_class=lambda env: gym.wrappers.TimeLimit(env, max_episode_steps=max_steps),
     )  # fmt: skip
     cls = _algorithm_class(algo)
     curve: list[dict[str, float]] = []

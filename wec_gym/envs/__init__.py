@@ -9,7 +9,7 @@ import gymnasium as gym
 
 from .config import EnvConfig
 from .observations import OBSERVABLES, Observable, ObservationLayout
-from .sea_states import SeaState, SeaStateDistribution
+from .sea_states import RegularSea, SeaState, SeaStateDistribution
 from .wave_to_wire import WaveToWireEnv, action_to_resistance, resistance_to_action
 from .wrappers import SeaStateObservation
 
@@ -21,6 +21,7 @@ __all__ = [
     "EnvConfig",
     "Observable",
     "ObservationLayout",
+    "RegularSea",
     "SeaState",
     "SeaStateDistribution",
     "SeaStateObservation",

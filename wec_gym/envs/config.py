@@ -18,7 +18,7 @@ from ..physics.config import GeneratorPTO, WECConfig
 from ..physics.constants import DEFAULT_RESISTANCE_RANGE
 from ..physics.serialization import from_dict, to_dict
 from .observations import DEFAULT_OBSERVATIONS, OBSERVABLES, ObservationLayout
-from .sea_states import SeaState, SeaStateDistribution
+from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
 __all__ = ["EnvConfig"]
 
@@ -46,7 +46,7 @@ class EnvConfig:
     config : WECConfig
         The converter; its PTO must be a ``GeneratorPTO`` with a DC load. Default
         ``WECConfig.paper()`` (``None`` is refused, not replaced).
-    sea_state : SeaState or SeaStateDistribution
+    sea_state : SeaState, SeaStateDistribution or RegularSea
         The sea, or a scatter drawn at every reset; every sea state must fit the
         frequency range of ``config.hydro`` and the water depth of ``config.buoy``.
     ctrl_dt : float
@@ -74,7 +74,7 @@ class EnvConfig:
     """
 
     config: WECConfig = field(default_factory=WECConfig.paper)
-    sea_state: SeaState | SeaStateDistribution = field(default_factory=SeaState)
+    sea_state: SeaState | SeaStateDistribution | RegularSea = field(default_factory=SeaState)
     ctrl_dt: float = 0.25
     sim_dt: float = 1e-3
     resistance_range: tuple[float, float] = DEFAULT_RESISTANCE_RANGE
@@ -99,9 +99,10 @@ class EnvConfig:
                 "config.pto must be a GeneratorPTO with a DC load (ResistiveLoad, RCLoad or "
                 f"BatteryLoad); got {pto!r}"
             )
-        if not isinstance(self.sea_state, (SeaState, SeaStateDistribution)):
+        if not isinstance(self.sea_state, (SeaState, SeaStateDistribution, RegularSea)):
             raise TypeError(
-                "sea_state must be a SeaState or SeaStateDistribution (default SeaState()); "
+                "sea_state must be a SeaState, SeaStateDistribution or RegularSea (default "
+                "SeaState()); "
                 f"got {type(self.sea_state).__name__}"
             )
         # the waves must fit this converter's hydrodynamic data and water depth
@@ -197,6 +198,6 @@ class EnvConfig:
                 f"data must be a dict from EnvConfig.to_dict; got {type(data).__name__}"
             )
         data = {"type": cls.__name__, **data}
-        out = from_dict(data, (cls, SeaState, SeaStateDistribution), "env_config")
+        out = from_dict(data, (cls, SeaState, SeaStateDistribution, RegularSea), "env_config")
         assert isinstance(out, cls)
         return out

@@ -19,9 +19,9 @@ import numpy as np
 
 from ..physics.checks import require_number
 from ..physics.hydro import HydroData
-from ..physics.waves import IrregularWave
+from ..physics.waves import IrregularWave, RegularWave, WaveComponents
 
-__all__ = ["SeaState", "SeaStateDistribution"]
+__all__ = ["RegularSea", "SeaState", "SeaStateDistribution"]
 
 
 @dataclass(frozen=True)
@@ -83,6 +83,72 @@ class SeaState:
     def check_depth(self, water_depth: float) -> None:
         """Raise ValueError unless the sea exists in water ``water_depth`` deep [m]."""
         self.wave(10).check_depth(water_depth)
+
+    def realise(self, n_components: int, rng: np.random.Generator) -> WaveComponents:
+        """Components of one realisation, with random phases and frequencies from ``rng``."""
+        return self.wave(n_components).components(rng)
+
+
+@dataclass(frozen=True)
+class RegularSea:
+    """A regular (monochromatic) sea, as in the seed study's regular-wave cases.
+
+    Each episode draws the wave's phase from the env's RNG, so that seeds give different
+    starting points of the same wave.
+
+    Parameters
+    ----------
+    amplitude : float
+        Wave amplitude ``a`` [m]: the height is ``H = 2 a``.
+    omega : float
+        Angular frequency [rad/s], inside the hydrodynamic data's range.
+    """
+
+    amplitude: float = 0.4
+    omega: float = 0.8
+
+    def __post_init__(self) -> None:
+        self.wave(1)  # RegularWave validates amplitude, omega and steepness
+        self.check_frequency_range(HydroData.default())
+
+    @property
+    def Hs(self) -> float:
+        """The wave height ``H = 2 a`` [m], in the place of a significant height."""
+        return 2.0 * float(self.amplitude)
+
+    @property
+    def Tp(self) -> float:
+        """The wave period ``2 pi / omega`` [s], in the place of a peak period."""
+        return 2.0 * np.pi / float(self.omega)
+
+    @property
+    def spectrum(self) -> str:
+        """``"regular"``: a single component."""
+        return "regular"
+
+    def wave(self, n_components: int) -> RegularWave:
+        """The wave, with phase 0 (``n_components`` is ignored: one component)."""
+        return RegularWave(amplitude=self.amplitude, omega=self.omega)
+
+    def realise(self, n_components: int, rng: np.random.Generator) -> WaveComponents:
+        """The wave's component with a phase drawn from ``rng``."""
+        phase = float(rng.uniform(0.0, 2.0 * np.pi))
+        return RegularWave(amplitude=self.amplitude, omega=self.omega, phase=phase).components()
+
+    def check_frequency_range(self, hydro: HydroData) -> None:
+        """Raise ValueError unless ``omega`` lies inside ``hydro``'s range."""
+        if not isinstance(hydro, HydroData):
+            raise TypeError(f"hydro must be a HydroData; got {type(hydro).__name__}")
+        data_lo, data_hi = (float(w) for w in hydro.omega_range)
+        if not data_lo <= self.omega <= data_hi:
+            raise ValueError(
+                f"omega must lie in the hydrodynamic data's range [{data_lo:g}, {data_hi:g}] "
+                f"rad/s; got {self.omega!r}"
+            )
+
+    def check_depth(self, water_depth: float) -> None:
+        """Raise ValueError unless the wave exists in water ``water_depth`` deep [m]."""
+        self.wave(1).check_depth(water_depth)
 
 
 @dataclass(frozen=True)

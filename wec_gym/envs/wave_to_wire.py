@@ -30,7 +30,7 @@ from .observations import (
     SOURCE_RESISTANCE,
     ObservationLayout,
 )
-from .sea_states import SeaState, SeaStateDistribution
+from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
 __all__ = [
     "DEFAULT_OBSERVATIONS",
@@ -251,7 +251,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._obs = np.zeros(layout.size, dtype=np.float32)
         self._push: Any = None
         self.simulator: Simulator | None = None
-        self.current_sea_state: SeaState | None = None
+        self.current_sea_state: SeaState | RegularSea | None = None
         self._frames: deque[tuple[float, ...]] = deque(maxlen=max(1, round(60.0 / self.ctrl_dt)))
 
     # ------------------------------------------------------------------ helpers
@@ -299,7 +299,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             else self.sea_state
         )
         self.current_sea_state = sea
-        components = sea.wave(self.n_components).components(rng)
+        components = sea.realise(self.n_components, rng)
         sim = self.simulator = Simulator(
             self.config,
             RealisedWave(components, sea.Tp),
