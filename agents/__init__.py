@@ -15,14 +15,20 @@ from .baselines import (
     SwitchingLoadAgent,
     tune_switching_agent,
 )
+from .policies import ObservationNormalization, RLPolicy, load_policy
+from .suite import default_controllers
 
 __all__ = [
     "BatchPredictor",
     "ConstantLoadAgent",
     "EstimatedSeaStateAgent",
     "EstimatorMemory",
+    "ObservationNormalization",
     "OptimalResistanceTable",
+    "RLPolicy",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
+    "default_controllers",
+    "load_policy",
     "tune_switching_agent",
 ]

@@ -1,20 +1,119 @@
-"""``wec-gym benchmark``: the command line of :mod:`wec_gym.benchmark`."""
+"""``wec-gym benchmark``: the command line of :mod:`wec_gym.benchmark`.
+
+``--quick`` (the default) scores the policies that ship with the package
+(``wec_gym/data/policies``) and the baselines on the reduced suite and prints the
+table. ``--full`` first retrains every shipped policy from scratch with the command
+recorded in its ``config.json`` (``--skip-training`` evaluates the shipped ones
+instead), then scores them on the full suite and rewrites the report (by default in
+``docs/``).
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import shlex
+import sys
+import time
+from importlib import resources
 from pathlib import Path
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "run", "shipped_policy_dirs"]
+
+
+def shipped_policy_dirs() -> list[Path]:
+    """Run directories of the policies that ship with the package, by name."""
+    root = Path(str(resources.files("wec_gym") / "data" / "policies"))
+    if not root.is_dir():
+        return []
+    return sorted(p for p in root.iterdir() if (p / "config.json").is_file())
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``wec-gym benchmark``."""
     mode = parser.add_mutually_exclusive_group()
-    mode.add_argument("--quick", action="store_true", help="the reduced suite (default)")
-    mode.add_argument("--full", action="store_true", help="the full suite")
+    mode.add_argument("--quick", action="store_true", help="the reduced suite (the default)")
+    mode.add_argument(
+        "--full", action="store_true",
+        help="retrain the shipped policies from their recorded commands, then the full suite",
+    )  # fmt: skip
+    parser.add_argument(
+        "--skip-training", action="store_true",
+        help="with --full: evaluate the shipped policies instead of retraining them",
+    )  # fmt: skip
+    parser.add_argument(
+        "--policies", type=Path, nargs="*", default=None, metavar="RUN_DIR",
+        help="run directories of trained policies (default: the shipped ones)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--output", type=Path, default=None,
+        help="folder of the report (default: docs for --full, none for --quick)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--switching", choices=("tuned", "fixed"), default=None,
+        help="tune the switching heuristic per sea state, or use fixed resistances "
+        "(default: fixed for --quick, tuned for --full)",
+    )  # fmt: skip
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+
+
+def _retrain(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
+    """Train each policy again from scratch with the command its config records."""
+    from .train import train
+
+    out = []
+    for policy in policy_dirs:
+        config = json.loads((policy / "config.json").read_text())
+        command = config.get("command")
+        if not command:
+            raise ValueError(f"{policy / 'config.json'} records no command to retrain it with")
+        args = shlex.split(command)
+        run_dir = runs / policy.name
+        print(f"retraining {policy.name}: {command} (into {run_dir})", file=sys.stderr)
+        from wec_gym.cli import build_parser
+
+        parsed = build_parser().parse_args(args[1:])
+        from .train import parse_overrides
+
+        train(
+            parsed.algo, parsed.env, run_dir=run_dir, hyperparams_file=parsed.conf_file,
+            overrides=parse_overrides(parsed.set), env_kwargs=parse_overrides(parsed.env_kwargs),
+            total_timesteps=parsed.timesteps, seed=parsed.seed, eval_seeds=parsed.eval_seeds,
+            eval_freq=parsed.eval_freq, checkpoint_freq=parsed.checkpoint_freq,
+            resume=(run_dir / "checkpoints" / "state.json").is_file(), progress=progress,
+            command=command,
+        )  # fmt: skip
+        out.append(run_dir)
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``wec-gym benchmark``; returns the exit status."""
-    raise NotImplementedError(Path)
+    from agents.policies import load_policy
+    from agents.suite import default_controllers
+    from wec_gym.benchmark import run as run_suite
+    from wec_gym.benchmark import write_report
+
+    full = bool(args.full)
+    if args.skip_training and not full:
+        raise ValueError("--skip-training applies to --full only")
+    policy_dirs = shipped_policy_dirs() if args.policies is None else list(args.policies)
+    for path in policy_dirs:
+        if not (path / "config.json").is_file():
+            raise ValueError(f"--policies: {str(path)!r} is not a run directory (no config.json)")
+    output = args.output if args.output is not None else (Path("docs") if full else None)
+    if output is not None:
+        output.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    if full and not args.skip_training:
+        policy_dirs = _retrain(policy_dirs, Path("runs") / "benchmark", not args.no_progress)
+    policies = [load_policy(path, name=path.name) for path in policy_dirs]
+    switching = args.switching or ("tuned" if full else "fixed")
+    controllers = default_controllers(policies, switching=switching)
+    result = run_suite(controllers, "full" if full else "quick", progress=not args.no_progress)
+    print(result.table())
+    if output is not None:
+        files = write_report(result, output)
+        print(f"report written to {files['benchmark.md'] if 'benchmark.md' in files else output}")
+    print(f"wall time {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return 0

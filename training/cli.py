@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from pathlib import Path
 
@@ -61,9 +62,6 @@ def run(args: argparse.Namespace) -> int:
 
     overrides = parse_overrides(args.set, "--set")
     env_kwargs = parse_overrides(args.env_kwargs, "--env-kwargs")
-    for key in ("observations", "resistance_range"):
-        if isinstance(env_kwargs.get(key), list):
-            env_kwargs[key] = tuple(env_kwargs[key])
     run_dir = args.run_dir or Path("runs") / (
         f"{args.algo}-{args.env.split('/')[-1]}-seed{args.seed}"
     )
@@ -73,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
             overrides=overrides, env_kwargs=env_kwargs, total_timesteps=args.timesteps,
             seed=args.seed, eval_seeds=args.eval_seeds, eval_freq=args.eval_freq,
             checkpoint_freq=args.checkpoint_freq, resume=args.resume,
-            progress=not args.no_progress,
+            progress=not args.no_progress, command=shlex.join(["wec-gym", *sys.argv[1:]]),
         )  # fmt: skip
     except KeyboardInterrupt:
         print(

@@ -42,6 +42,7 @@ __all__ = [
     "ALGORITHMS",
     "DEFAULT_EVAL_SEEDS",
     "HYPERPARAMS_DIR",
+    "export_policy",
     "load_hyperparams",
     "parse_overrides",
     "train",
@@ -284,6 +285,7 @@ def train(
     checkpoint_freq: int = 20_000,
     resume: bool = False,
     progress: bool = True,
+    command: str | None = None,
 ) -> Path:
     """Train a load controller and write its run directory (see the module docstring).
 
@@ -313,6 +315,8 @@ def train(
         Continue the run in ``run_dir`` from its latest checkpoint and step count.
     progress : bool
         Show a progress bar.
+    command : str, optional
+        The command line that started the run, recorded in ``config.json``.
 
     Returns
     -------
@@ -341,7 +345,8 @@ def train(
             raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
     hp["policy_kwargs"] = _policy_kwargs(hp.get("policy_kwargs"))
     spec = gym.spec(env_id)
-    env_config = EnvConfig(**{**(spec.kwargs or {}), **dict(env_kwargs or {})})
+    env_kwargs = _env_objects(env_kwargs or {})
+    env_config = EnvConfig(**{**(spec.kwargs or {}), **env_kwargs})
     max_steps = env_config.episode_steps
     config = {
         "algo": algo,
@@ -358,12 +363,14 @@ def train(
         "eval_seeds": [int(s) for s in eval_seeds],
         "package_version": wec_gym.__version__,
         "git_commit": _git_commit(),
+        "command": command,
     }
     checkpoint = run_dir / "checkpoints"
     if resume:
         if not (checkpoint / "state.json").is_file():
             raise FileNotFoundError(f"run_dir {str(run_dir)!r} has no checkpoint to resume from")
         recorded = json.loads((run_dir / "config.json").read_text())
+        config["command"] = recorded.get("command", command)
         for key in ("algo", "env_id", "env_config", "seed"):
             if recorded[key] != config[key]:
                 raise ValueError(
@@ -381,7 +388,7 @@ def train(
 
     venv = make_vec_env(
         env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
-        env_kwargs={**(spec.kwargs or {}), **dict(env_kwargs or {})},
+        env_kwargs={**(spec.kwargs or {}), **env_kwargs},
         wrapper_class=lambda env: gym.wrappers.TimeLimit(env, max_episode_steps=max_steps),
     )  # fmt: skip
     cls = _algorithm_class(algo)
@@ -420,9 +427,48 @@ def train(
     return run_dir
 
 
+def _env_objects(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """Env arguments with ``config`` / ``sea_state`` given as dicts (``{"type":
+    "RegularSea", "amplitude": 0.4, "omega": 0.8}``, as in ``EnvConfig.to_dict()``)
+    turned into their objects, and lists into tuples."""
+    from wec_gym.envs import RegularSea, SeaState, SeaStateDistribution
+    from wec_gym.physics.serialization import from_dict
+
+    out: dict[str, Any] = {}
+    for key, value in env_kwargs.items():
+        if isinstance(value, Mapping):
+            value = from_dict(dict(value), (RegularSea, SeaState, SeaStateDistribution), key)
+        elif isinstance(value, list):
+            value = tuple(value)
+        out[key] = value
+    return out
+
+
 def _tensorboard_dir(run_dir: Path) -> str | None:
     try:
         import tensorboard  # noqa: F401
     except ImportError:
         return None
     return str(run_dir / "tb")
+
+
+def export_policy(run_dir: str | Path, destination: str | Path) -> Path:
+    """Copy a run's best model, its normalisation, config and learning curve to
+    ``destination`` (the form shipped in ``wec_gym/data/policies``).
+
+    The best model by held-out evaluation becomes ``model.zip`` (and its statistics
+    ``vecnormalize.pkl``); checkpoints and TensorBoard logs stay behind.
+    """
+    import shutil
+
+    run_dir, destination = Path(run_dir), Path(destination)
+    best = run_dir / "best_model.zip"
+    if not best.is_file():
+        raise FileNotFoundError(f"run_dir {str(run_dir)!r} has no best_model.zip")
+    destination.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(best, destination / "model.zip")
+    if (run_dir / "best_vecnormalize.pkl").is_file():
+        shutil.copyfile(run_dir / "best_vecnormalize.pkl", destination / "vecnormalize.pkl")
+    for name in ("config.json", "learning_curve.csv", "learning_curve.png"):
+        shutil.copyfile(run_dir / name, destination / name)
+    return destination

@@ -43,7 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .envs.config import EnvConfig
-from .envs.sea_states import SeaState
+from .envs.sea_states import RegularSea, SeaState
 from .envs.wave_to_wire import WaveToWireEnv, resistance_to_action
 from .envs.wrappers import SeaStateObservation
 from .evaluation import EvaluationResult, Predictor, evaluate, observes_sea_state
@@ -142,10 +142,10 @@ class BenchmarkSeaState:
     ----------
     name : str
         Short name, used in the tables and files (e.g. ``"seed-irregular"``).
-    sea_state : SeaState
-        Significant wave height [m], peak period [s], spectrum (and JONSWAP ``gamma``).
-        It is the sea at ``t = 0``; with a drift it is also the sea the oracle is
-        tuned for.
+    sea_state : SeaState or RegularSea
+        Significant wave height [m], peak period [s], spectrum (and JONSWAP ``gamma``),
+        or a regular wave's amplitude [m] and angular frequency [rad/s]. It is the sea at
+        ``t = 0``; with a drift it is also the sea the oracle is tuned for.
     sea_state_drift : float
         Relative change of the wave amplitude per hour, ``(1 + drift t)`` from
         ``t = 0`` [1/h], in (-1, 10]; 0 for a stationary sea.
@@ -154,15 +154,15 @@ class BenchmarkSeaState:
     """
 
     name: str
-    sea_state: SeaState
+    sea_state: SeaState | RegularSea
     sea_state_drift: float = 0.0
     description: str = ""
 
     def __post_init__(self) -> None:
         _name("name", self.name)
-        if not isinstance(self.sea_state, SeaState):
+        if not isinstance(self.sea_state, (SeaState, RegularSea)):
             raise TypeError(
-                f"sea_state must be a SeaState (Hs [m], Tp [s], spectrum); got "
+                f"sea_state must be a SeaState (Hs [m], Tp [s], spectrum) or a RegularSea; got "
                 f"{type(self.sea_state).__name__}"
             )
         drift = require_in_range(
@@ -173,8 +173,14 @@ class BenchmarkSeaState:
             raise TypeError(f"description must be a string; got {self.description!r}")
 
     def label(self) -> str:
-        """``"PM Hs 0.8 m, Tp 7.85 s"`` and the drift, if any."""
+        """``"PM Hs 0.8 m, Tp 7.85 s"`` (``"regular H 0.8 m, omega 0.8 rad/s"``) and the
+        drift, if any."""
         sea = self.sea_state
+        if isinstance(sea, RegularSea):
+            text = f"regular H {sea.Hs:g} m, omega {sea.omega:g} rad/s (T {sea.Tp:.3g} s)"
+            if self.sea_state_drift:
+                text += f", amplitude drift {self.sea_state_drift:+g}/h"
+            return text
         spectrum = _SPECTRUM_ABBREVIATIONS.get(sea.spectrum, sea.spectrum)
         if sea.spectrum == "jonswap":
             spectrum += f" (gamma {sea.gamma:g})"
@@ -184,14 +190,17 @@ class BenchmarkSeaState:
         return text
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data."""
+        """Plain data; a regular wave's ``Hs`` and ``Tp`` are its height and period."""
         sea = self.sea_state
+        regular = isinstance(sea, RegularSea)
         return {
             "name": self.name,
             "Hs": sea.Hs,
             "Tp": sea.Tp,
             "spectrum": sea.spectrum,
-            "gamma": sea.gamma,
+            "gamma": None if regular else sea.gamma,  # type: ignore[union-attr]
+            "amplitude": sea.amplitude if regular else None,  # type: ignore[union-attr]
+            "omega": sea.omega if regular else None,  # type: ignore[union-attr]
             "sea_state_drift": self.sea_state_drift,
             "description": self.description,
         }
@@ -353,6 +362,14 @@ class BenchmarkSuite:
         }
 
 
+_SEED_REGULAR = BenchmarkSeaState(
+    "seed-regular",
+    RegularSea(amplitude=0.4, omega=0.8),
+    description=(
+        "the seed study's regular wave (H 0.8 m, omega 0.8 rad/s); each seed draws the "
+        "wave's phase"
+    ),
+)
 _SEED_IRREGULAR = BenchmarkSeaState(
     "seed-irregular",
     SeaState(Hs=0.8, Tp=2 * np.pi / 0.8, spectrum="pierson-moskowitz"),
@@ -388,10 +405,11 @@ _DRIFTING = BenchmarkSeaState(
     ),
 )
 
-#: The full suite: six sea states, five held-out seeds, 600 s episodes.
+#: The full suite: seven sea states, five held-out seeds, 600 s episodes.
 FULL = BenchmarkSuite(
     name="full",
     sea_states=(
+        _SEED_REGULAR,
         _SEED_IRREGULAR,
         _SMALL_SHORT,
         _MODERATE_JONSWAP,
@@ -403,12 +421,12 @@ FULL = BenchmarkSuite(
     episode_duration=600.0,
     warmup=60.0,
     description=(
-        "The seed study's irregular sea, four sea states from the corners and the middle of "
-        "the sweep grid (Hs 0.5-3 m, Tp 4-12 s, Pierson-Moskowitz and JONSWAP) and one "
-        "episode whose sea grows during the episode; five held-out seeds (1000-1004), "
-        "600 s episodes after 60 s of warm-up. The oracle is tuned on seeds 0-2. The seed "
-        "study's regular wave (H 0.8 m, omega 0.8 rad/s) is not in the suite: the "
-        "environment takes irregular sea states only."
+        "The seed study's regular wave (H 0.8 m, omega 0.8 rad/s) and irregular sea "
+        "(Pierson-Moskowitz, Hs 0.8 m, Tp 2 pi/0.8 s), four sea states from the corners and "
+        "the middle of the sweep grid (Hs 0.5-3 m, Tp 4-12 s, Pierson-Moskowitz and "
+        "JONSWAP) and one whose sea grows during the episode; five held-out seeds "
+        "(1000-1004), 600 s episodes after 60 s of warm-up. The oracle is tuned on seeds "
+        "0-2 (on the wave at phase 0 for the regular wave)."
     ),
 )
 
@@ -480,7 +498,8 @@ class ReferenceLoads:
     tuned_power : float
         Mean load power there, over the evaluation episodes [W].
     oracle_seeds : tuple of int
-        The seeds the oracle was tuned on.
+        The seeds the oracle was tuned on; empty for a regular wave (one realisation,
+        phase 0).
     """
 
     oracle_resistance: float
@@ -545,14 +564,12 @@ def reference_loads(
         return _REFERENCE_CACHE[key]
     cfg = suite.env_config_for(entry)
     r_min, r_max = cfg.resistance_range
-    s = entry.sea_state
-    wave = IrregularWave(
-        Hs=s.Hs, Tp=s.Tp, spectrum=s.spectrum, gamma=s.gamma,  # type: ignore[arg-type]
-        n_components=cfg.n_components,
-    )  # fmt: skip
+    # a regular wave has one realisation (phase 0): the oracle seeds do not apply
+    wave = entry.sea_state.wave(cfg.n_components)
+    oracle_seeds = suite.oracle_seeds if isinstance(wave, IrregularWave) else ()
     oracle = optimize_load(
         cfg.config, wave, cfg.warmup + cfg.episode_duration, bounds=(r_min, r_max),
-        tol=suite.tolerance, seeds=suite.oracle_seeds, t_start=cfg.warmup, dt=cfg.sim_dt,
+        tol=suite.tolerance, seeds=oracle_seeds or None, t_start=cfg.warmup, dt=cfg.sim_dt,
     )  # fmt: skip
 
     def episode_power(log_r: float) -> float:
@@ -569,7 +586,7 @@ def reference_loads(
         oracle_power=float(oracle.power),
         tuned_resistance=min(max(math.exp(tuned.x), r_min), r_max),
         tuned_power=float(tuned.value),
-        oracle_seeds=suite.oracle_seeds,
+        oracle_seeds=oracle_seeds,
     )
     if key is not None:
         _REFERENCE_CACHE[key] = loads
@@ -772,7 +789,7 @@ class BenchmarkResult:
             lines.append("")
             lines.append(
                 f"{sea.name}: {sea.label()}; oracle R = {ref.oracle_resistance:.4g} ohm "
-                f"(seeds {list(ref.oracle_seeds)}), tuned constant R = "
+                f"({_oracle_waves(ref)}), tuned constant R = "
                 f"{ref.tuned_resistance:.4g} ohm"
             )
             cells = [
@@ -1125,6 +1142,13 @@ def _record_trace(
 
 
 # ---------------------------------------------------------------------------- report
+def _oracle_waves(ref: ReferenceLoads) -> str:
+    """What the oracle was tuned on, for the tables."""
+    if not ref.oracle_seeds:
+        return "the wave at phase 0"
+    return "seeds " + ", ".join(str(s) for s in ref.oracle_seeds)
+
+
 def _percent(x: float) -> str:
     return f"{100.0 * x:+.2f} %"
 
@@ -1138,8 +1162,9 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
         tuned = result.row(sea.name, TUNED_CONSTANT).summary()
         parts = [
             f"- **{sea.name}** ({sea.label()}): the best constant for these very episodes "
-            f"is {_percent(tuned['ratio_to_oracle'] - 1.0)} from the oracle (seed spread "
+            f"gives {_percent(tuned['ratio_to_oracle'] - 1.0)} over the oracle (seed spread "
             f"{100 * tuned['ratio_std']:.2f} %)"
+            + (", below it only by the search's tolerance" if tuned["ratio_to_oracle"] < 1 else "")
         ]
         winners, losers = [], []
         for name in names:
@@ -1202,6 +1227,7 @@ def _figure_ratio(result: BenchmarkResult, path: Path) -> Path:
     canvas = FigureCanvasAgg(fig)
     ax = fig.subplots()
     x = np.arange(len(seas))
+    everything = [result.row(sea, name).summary() for sea in seas for name in names]
     for k, name in enumerate(names):
         summaries = [result.row(sea, name).summary() for sea in seas]
         ax.bar(
@@ -1213,10 +1239,15 @@ def _figure_ratio(result: BenchmarkResult, path: Path) -> Path:
             label=name,
         )
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    # the differences that matter are a few per cent: zoom on the bars' tops
+    low = min(s["ratio_to_oracle"] - s["ratio_std"] for s in everything)
+    high = max(s["ratio_to_oracle"] + s["ratio_std"] for s in everything)
+    span = max(high - low, 0.01)
+    ax.set_ylim(max(0.0, low - 0.15 * span), high + 0.35 * span)
     ax.set_xticks(x, seas, rotation=20, ha="right")
     ax.set_ylabel("load power / oracle's, same seed [-]")
     ax.set_title(f"Suite {result.suite.name!r}: ratio to the golden-section oracle (mean ± std)")
-    ax.legend(fontsize=7, ncols=2)
+    ax.legend(fontsize=7, ncols=3, loc="upper center")
     canvas.print_png(str(path))
     return path
 
@@ -1233,7 +1264,6 @@ def _figure_traces(result: BenchmarkResult, path: Path) -> Path:
         axes[1].plot(trace.time, trace.velocity, label=trace.controller)
         axes[2].plot(trace.time, trace.load_power / 1e3, label=trace.controller)
     axes[0].set_ylabel("resistance R [Ω]")
-    axes[0].set_yscale("log")
     axes[1].set_ylabel("heave velocity [m/s]")
     axes[2].set_ylabel("load power [kW]")
     axes[2].set_xlabel("time [s]")
@@ -1306,7 +1336,8 @@ def _markdown(result: BenchmarkResult, out: Path, files: dict[str, Path]) -> str
         "",
         "References: **oracle** is the golden-section optimum of a constant resistance "
         f"(the seed study's method) on other realisations of the sea state (seeds "
-        f"{oracle_seeds}), held on the evaluation episodes; every ratio is a controller's "
+        f"{oracle_seeds}; a regular wave has one, at phase 0), held on the evaluation "
+        "episodes; every ratio is a controller's "
         "load power divided by the oracle's on the same seed, then averaged over the seeds "
         "(the oracle's is exactly 1). **tuned-constant** is the same search on the "
         "evaluation episodes themselves: no constant resistance does better on these waves, "
@@ -1328,12 +1359,14 @@ def _markdown(result: BenchmarkResult, out: Path, files: dict[str, Path]) -> str
     ]
     for sea in suite.sea_states:
         ref = result.references[sea.name]
+        about = f"{sea.description[:1].upper()}{sea.description[1:]}. " if sea.description else ""
         lines += [
             "",
             f"### {sea.name}",
             "",
-            f"{sea.label()}. {sea.description}. Oracle R = {ref.oracle_resistance:.4g} Ω, "
-            f"tuned constant R = {ref.tuned_resistance:.4g} Ω.",
+            f"{sea.label()}. {about}Oracle R = {ref.oracle_resistance:.4g} Ω (tuned on "
+            f"{_oracle_waves(ref)}), tuned constant "
+            f"R = {ref.tuned_resistance:.4g} Ω.",
             "",
             *_markdown_table(result, sea.name),
         ]

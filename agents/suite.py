@@ -1,0 +1,195 @@
+"""The standard set of controllers of the benchmark (:mod:`wec_gym.benchmark`).
+
+:func:`default_controllers` returns the baselines as factories
+``callable(env_config) -> Predictor``, so that :func:`wec_gym.benchmark.run` builds each
+one for the env config of the sea state it scores, plus any trained policies. The
+golden-section oracle and the constant tuned on the evaluation episodes are not here:
+``run`` adds them itself.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+from wec_gym.benchmark import REFERENCES
+from wec_gym.envs import EnvConfig
+from wec_gym.evaluation import Predictor
+
+from .baselines import (
+    ConstantLoadAgent,
+    EstimatedSeaStateAgent,
+    OptimalResistanceTable,
+    SeaStateOracleAgent,
+    SwitchingLoadAgent,
+    tune_switching_agent,
+)
+
+__all__ = [
+    "FIXED_SWITCHING_RESISTANCES",
+    "SWITCHING_TUNING_SEEDS",
+    "SwitchingFactory",
+    "default_controllers",
+]
+
+#: Wave seeds the switching heuristic is tuned on (training seeds, never evaluated).
+SWITCHING_TUNING_SEEDS = (0, 1)
+#: Longest episode of the switching tuning [s]: longer benchmark episodes are tuned on
+#: their first 300 s.
+SWITCHING_TUNING_DURATION = 300.0
+#: ``(R_accelerating, R_decelerating)`` [ohm] of the untuned switching heuristic:
+#: ``tune_switching_agent`` on the seed study's irregular sea (PM, Hs 0.8 m, Tp 7.85 s),
+#: seeds 0-1, 300 s episodes, rounded.
+FIXED_SWITCHING_RESISTANCES = (2.3, 5.1)
+
+
+def _key(env_config: EnvConfig) -> str:
+    """A key of the env config for the tuning cache (its plain data, else its repr)."""
+    try:
+        return json.dumps(env_config.to_dict(), sort_keys=True)
+    except ValueError:
+        return repr(env_config)
+
+
+class SwitchingFactory:
+    """Builds a :class:`SwitchingLoadAgent` tuned for each env config it is given.
+
+    ``tune_switching_agent`` (two rounds of golden-section search per resistance) on the
+    training seeds, with the env config's episode cut to at most 300 s; each env config
+    is tuned once and remembered.
+
+    Parameters
+    ----------
+    seeds : sequence of int
+        Wave seeds of the tuning episodes.
+    rounds : int
+        Passes of the coordinate search.
+    """
+
+    def __init__(self, seeds: Sequence[int] = SWITCHING_TUNING_SEEDS, rounds: int = 2) -> None:
+        self.seeds = tuple(int(s) for s in seeds)
+        if not self.seeds:
+            raise ValueError(f"seeds must hold at least one wave seed; got {seeds!r}")
+        self.rounds = rounds
+        self.tuned: dict[str, tuple[float, float]] = {}
+
+    def __call__(self, env_config: EnvConfig) -> SwitchingLoadAgent:
+        """The tuned heuristic for ``env_config``."""
+        key = _key(env_config)
+        if key not in self.tuned:
+            duration = min(env_config.episode_duration, SWITCHING_TUNING_DURATION)
+            steps = max(1, math.floor(duration / env_config.ctrl_dt + 1e-9))
+            tuning = env_config.replace(episode_duration=steps * env_config.ctrl_dt)
+            agent, _ = tune_switching_agent(tuning, seeds=self.seeds, rounds=self.rounds)
+            self.tuned[key] = (agent.r_accelerating, agent.r_decelerating)
+        return SwitchingLoadAgent(*self.tuned[key], env_config)
+
+
+def default_controllers(
+    policies: Iterable[Any] = (),
+    *,
+    switching: str | tuple[float, float] = "tuned",
+    table: OptimalResistanceTable | None = None,
+) -> dict[str, Predictor | Callable[[EnvConfig], Predictor]]:
+    """The benchmark's baselines and the given trained policies, by name.
+
+    ``"constant-default"``
+        :class:`ConstantLoadAgent` at the geometric mean of the env's resistance range
+        (the env's warm-up resistance).
+    ``"sea-state-table"``
+        :class:`SeaStateOracleAgent` told the true Hs and Tp, looking the optimum up in
+        the sweep table (no on-line search).
+    ``"estimated-sea-state"``
+        :class:`EstimatedSeaStateAgent`: Hs and Tp estimated from the observed elevation,
+        then the table.
+    ``"switching"``
+        :class:`SwitchingLoadAgent`, tuned per sea state on training seeds
+        (:class:`SwitchingFactory`), or with fixed resistances.
+
+    Parameters
+    ----------
+    policies : iterable of RLPolicy or path
+        Trained policies (:class:`~agents.policies.RLPolicy`), or run directories to load
+        with :func:`~agents.policies.load_policy`; each is named by its ``name`` (made
+        unique with a suffix).
+    switching : "tuned", "fixed" or (float, float)
+        How the switching heuristic gets its ``(R_accelerating, R_decelerating)`` [ohm]:
+        tuned per sea state (about 15 s each), :data:`FIXED_SWITCHING_RESISTANCES`, or
+        the given pair.
+    table : OptimalResistanceTable, optional
+        The sweep table of the table agents; default the shipped one.
+
+    Returns
+    -------
+    dict of str to Predictor or factory
+        For :func:`wec_gym.benchmark.run`.
+    """
+    if table is None:
+        table = OptimalResistanceTable.default()
+    elif not isinstance(table, OptimalResistanceTable):
+        raise TypeError(
+            f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
+        )
+    switching_factory: Callable[[EnvConfig], Predictor]
+    if isinstance(switching, str):
+        if switching == "tuned":
+            switching_factory = SwitchingFactory()
+        elif switching == "fixed":
+            r_acc, r_dec = FIXED_SWITCHING_RESISTANCES
+
+            def switching_factory(cfg: EnvConfig) -> Predictor:
+                return SwitchingLoadAgent(r_acc, r_dec, cfg)
+        else:
+            raise ValueError(
+                f"switching must be 'tuned', 'fixed' or (R_accelerating, R_decelerating) "
+                f"[ohm]; got {switching!r}"
+            )
+    else:
+        try:
+            r_acc, r_dec = (float(r) for r in switching)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"switching must be 'tuned', 'fixed' or (R_accelerating, R_decelerating) "
+                f"[ohm]; got {switching!r}"
+            ) from None
+
+        def switching_factory(cfg: EnvConfig) -> Predictor:
+            return SwitchingLoadAgent(r_acc, r_dec, cfg)
+
+    def constant_default(cfg: EnvConfig) -> Predictor:
+        r_min, r_max = cfg.resistance_range
+        return ConstantLoadAgent(math.sqrt(r_min * r_max), cfg)
+
+    def sea_state_table(cfg: EnvConfig) -> Predictor:
+        return SeaStateOracleAgent(cfg, table=table)
+
+    def estimated_sea_state(cfg: EnvConfig) -> Predictor:
+        return EstimatedSeaStateAgent(cfg, table=table)
+
+    controllers: dict[str, Predictor | Callable[[EnvConfig], Predictor]] = {
+        "constant-default": constant_default,
+        "sea-state-table": sea_state_table,
+        "estimated-sea-state": estimated_sea_state,
+        "switching": switching_factory,
+    }
+    if isinstance(policies, (str, Path)):
+        policies = [policies]
+    for i, policy in enumerate(policies):
+        if isinstance(policy, (str, Path)):
+            from .policies import load_policy
+
+            policy = load_policy(policy)
+        if not callable(getattr(policy, "predict", None)):
+            raise TypeError(
+                f"policies[{i}] must be an RLPolicy (or a Predictor) or a run directory; got "
+                f"{type(policy).__name__}"
+            )
+        base = str(getattr(policy, "name", f"policy-{i}"))
+        name, k = base, 2
+        while name in controllers or name in REFERENCES:
+            name, k = f"{base}-{k}", k + 1
+        controllers[name] = policy
+    return controllers
