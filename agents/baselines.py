@@ -25,7 +25,7 @@ import xarray as xr
 from numpy.typing import NDArray
 from scipy.interpolate import RegularGridInterpolator
 
-from wec_gym.envs import EnvConfig, SeaState, SeaStateDistribution, WaveToWireEnv
+from wec_gym.envs import EnvConfig, RegularSea, SeaState, SeaStateDistribution, WaveToWireEnv
 from wec_gym.evaluation import evaluate
 from wec_gym.optimize import golden_section_maximum, optimize_load
 from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
@@ -235,11 +235,13 @@ class SeaStateOracleAgent(BatchPredictor[None]):
         self._size = self.env_config.observation_layout.size + 2
         self._cache: dict[tuple[float, float], float] = {}
 
-    def _sea_state(self, hs: float, tp: float) -> SeaState:
+    def _sea_state(self, hs: float, tp: float) -> SeaState | RegularSea:
         for sea in self._sea_states:
             if np.float32(sea.Hs) == np.float32(hs) and np.float32(sea.Tp) == np.float32(tp):
                 return sea
         first = self._sea_states[0]
+        if isinstance(first, RegularSea):
+            return RegularSea(amplitude=hs / 2.0, omega=2.0 * np.pi / tp)
         return SeaState(Hs=hs, Tp=tp, spectrum=first.spectrum, gamma=first.gamma)
 
     def optimal_resistance(self, Hs: float, Tp: float) -> float:
@@ -251,9 +253,7 @@ class SeaStateOracleAgent(BatchPredictor[None]):
             if self.table is not None:
                 r = self.table.resistance(sea.Hs, sea.Tp)
             else:
-                wave = IrregularWave(
-                    Hs=sea.Hs, Tp=sea.Tp, spectrum=sea.spectrum, gamma=sea.gamma,  # type: ignore[arg-type]
-                )  # fmt: skip
+                wave = sea.wave(self.env_config.n_components)
                 r = optimize_load(
                     self.env_config.config, wave, self.duration, bounds=(r_min, r_max),
                     seeds=self.seeds,

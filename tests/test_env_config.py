@@ -180,7 +180,7 @@ def test_regular_sea_draws_a_phase_per_seed_and_round_trips():
     assert first[0] == first[2] and first[0] != first[1]  # same seed, same phase
     sea = env.reset(seed=3)[1]["sea_state"]
     assert (sea.Hs, sea.Tp) == (pytest.approx(0.8), pytest.approx(2 * np.pi / 0.8))
-    with pytest.raises(ValueError, match="amplitude|omega|steep"):
+    with pytest.raises(ValueError, match=r"amplitude|omega|steep"):
         RegularSea(amplitude=15.0, omega=0.8)
     with pytest.raises(ValueError, match="omega"):
         RegularSea(amplitude=0.001, omega=20.0)
