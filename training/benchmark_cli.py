@@ -5,7 +5,7 @@
 table. ``--full`` first retrains every shipped policy from scratch with the command
 recorded in its ``config.json`` (``--skip-training`` evaluates the shipped ones
 instead), then scores them on the full suite and rewrites the report (by default in
-``docs/``).
+``docs/``), with the written interpretation kept in ``benchmark_reading.md`` beside it.
 """
 
 from __future__ import annotations
@@ -113,7 +113,9 @@ def run(args: argparse.Namespace) -> int:
     result = run_suite(controllers, "full" if full else "quick", progress=not args.no_progress)
     print(result.table())
     if output is not None:
-        files = write_report(result, output)
-        print(f"report written to {files['benchmark.md'] if 'benchmark.md' in files else output}")
+        reading_file = output / "benchmark_reading.md"
+        reading = reading_file.read_text() if reading_file.is_file() else None
+        files = write_report(result, output, reading=reading)
+        print(f"report written to {files['markdown']}")
     print(f"wall time {time.perf_counter() - start:.0f} s", file=sys.stderr)
     return 0

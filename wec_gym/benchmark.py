@@ -1274,7 +1274,9 @@ def _figure_traces(result: BenchmarkResult, path: Path) -> Path:
     return path
 
 
-def write_report(result: BenchmarkResult, output_dir: str | Path) -> dict[str, Path]:
+def write_report(
+    result: BenchmarkResult, output_dir: str | Path, *, reading: str | None = None
+) -> dict[str, Path]:
     """Write the benchmark report: Markdown, JSON, CSV and PNG figures.
 
     Files (in ``output_dir``, made if missing): ``benchmark.md`` (how the references are
@@ -1292,6 +1294,8 @@ def write_report(result: BenchmarkResult, output_dir: str | Path) -> dict[str, P
         What :func:`run` returned.
     output_dir : str or Path
         Directory of the report.
+    reading : str, optional
+        A written interpretation (Markdown) placed after the summary as "Reading".
 
     Returns
     -------
@@ -1316,11 +1320,13 @@ def write_report(result: BenchmarkResult, output_dir: str | Path) -> dict[str, P
     if result.traces:
         files["time_series_figure"] = _figure_traces(result, out / "time_series.png")
     files["markdown"] = out / "benchmark.md"
-    files["markdown"].write_text(_markdown(result, out, files), encoding="utf-8")
+    files["markdown"].write_text(_markdown(result, out, files, reading), encoding="utf-8")
     return files
 
 
-def _markdown(result: BenchmarkResult, out: Path, files: dict[str, Path]) -> str:
+def _markdown(
+    result: BenchmarkResult, out: Path, files: dict[str, Path], reading: str | None = None
+) -> str:
     suite = result.suite
     seeds = ", ".join(str(s) for s in suite.seeds)
     oracle_seeds = ", ".join(str(s) for s in suite.oracle_seeds)
@@ -1349,6 +1355,7 @@ def _markdown(result: BenchmarkResult, out: Path, files: dict[str, Path]) -> str
         "",
         *_summary_lines(result),
         "",
+        *(["## Reading", "", reading.strip(), ""] if reading else []),
         "## Results per sea state",
         "",
         "P_load: mean load power and its standard deviation over the seeds; ratio: to the "
