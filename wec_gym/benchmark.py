@@ -725,7 +725,7 @@ class BenchmarkResult:
         ``type`` (class name), ``run_dir`` (a trained policy's run directory, or
         ``None``) and ``own_env_config`` (whether it ran on its own env config).
     traces : tuple of Trace
-        Recorded windows for the report (the best controller and the oracle).
+        Recorded windows for the report (the best trained policy, the best controller and the oracle).
     wall_time : float
         Wall-clock time of the whole run [s].
     package_version : str
@@ -978,8 +978,8 @@ def run(
     n_envs : int
         Sub-envs of each evaluation (see :func:`~wec_gym.evaluation.evaluate`).
     trace : bool
-        Record a 60 s window of the best controller and the oracle on the suite's
-        ``trace_sea_state`` (for :func:`write_report`).
+        Record a 60 s window of the best trained policy, the best controller and the
+        oracle on the suite's ``trace_sea_state`` (for :func:`write_report`).
 
     Returns
     -------
@@ -1074,11 +1074,20 @@ def run(
     )
     traces: list[Trace] = []
     if trace:
-        best = result.best_controller()
+        # the best trained policy on the traced sea, the best controller overall, the oracle
+        sea_name = suite.trace_sea_state
+        policies = [n for n, cfg in own.items() if cfg is not None]
+        best_policy = max(
+            policies, key=lambda n: result.row(sea_name, n).summary()["ratio_to_oracle"],
+            default=None,
+        )  # fmt: skip
+        names = list(
+            dict.fromkeys(n for n in (best_policy, result.best_controller(), ORACLE) if n)
+        )
         seed = suite.seeds[0]
-        for name in (best, ORACLE) if best is not None else (ORACLE,):
-            predictor, run_cfg = built[(suite.trace_sea_state, name)]
-            traces.append(_record_trace(name, suite.trace_sea_state, predictor, run_cfg, seed))
+        for name in names:
+            predictor, run_cfg = built[(sea_name, name)]
+            traces.append(_record_trace(name, sea_name, predictor, run_cfg, seed))
     return dataclasses.replace(
         result, traces=tuple(traces), wall_time=time.perf_counter() - t_start
     )
@@ -1284,8 +1293,8 @@ def write_report(
     curves of trained policies), ``benchmark.json`` (:meth:`BenchmarkResult.to_json`),
     ``benchmark.csv`` (:meth:`BenchmarkResult.to_csv`), ``ratio_to_oracle.png`` (bars
     of the ratio per sea state and controller) and, when the result holds traces,
-    ``time_series.png`` (resistance, velocity and load power of the best controller
-    beside the oracle). The figures are drawn on their own Agg canvas: the user's
+    ``time_series.png`` (resistance, velocity and load power of the best trained policy
+    and the best controller beside the oracle). The figures are drawn on their own Agg canvas: the user's
     matplotlib backend and pyplot state are left alone.
 
     Parameters
