@@ -712,3 +712,28 @@ def test_the_default_sweep_grid_and_benchmark_seas_stay_valid(spectrum):
     assert 0.80 < worst < 0.87
     wg.EnvConfig()  # the env's default sea (PM, Hs 0.8 m, Tp 7.85 s)
     RegularWave(amplitude=0.4, omega=0.8).check_depth(20.0)  # the seed study's regular wave
+
+
+@pytest.mark.parametrize(
+    ("seeds", "error", "match"),
+    [
+        (3, TypeError, r"^seeds must be a sequence"),
+        ([], ValueError, r"^seeds must hold at least one"),
+        ([0, 1.5], TypeError, r"^seeds\[1\] = 1.5 is not a seed"),
+        ([True], TypeError, r"^seeds\[0\] = True is not a seed"),
+        ([0, -2], ValueError, r"^seeds\[1\] = -2 is not a seed"),
+    ],
+)
+def test_seed_sequences_are_checked_in_one_place(seeds, error, match):
+    from wec_gym.physics.checks import require_seeds
+
+    with pytest.raises(error, match=match):
+        require_seeds("seeds", seeds)
+
+
+def test_repeated_seeds_are_refused_where_they_must_be_distinct():
+    from wec_gym.physics.checks import require_seeds
+
+    assert require_seeds("seeds", (np.int64(2), 2)) == (2, 2)
+    with pytest.raises(ValueError, match="oracle_seeds must not repeat a seed"):
+        require_seeds("oracle_seeds", [0, 1, 0], distinct=True)

@@ -48,7 +48,7 @@ from .envs.wave_to_wire import WaveToWireEnv, resistance_to_action
 from .envs.wrappers import SeaStateObservation
 from .evaluation import EvaluationResult, Predictor, evaluate, observes_sea_state
 from .optimize import golden_section_maximum, optimize_load
-from .physics.checks import require_in_range
+from .physics.checks import require_in_range, require_seeds
 from .physics.waves import IrregularWave
 
 __all__ = [
@@ -87,23 +87,6 @@ _SPECTRUM_ABBREVIATIONS = {"pierson-moskowitz": "PM", "jonswap": "JONSWAP", "bre
 
 
 # ---------------------------------------------------------------------------- checks
-def _seed_tuple(name: str, seeds: Any) -> tuple[int, ...]:
-    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
-        raise TypeError(f"{name} must be a sequence of integer seeds >= 0; got {seeds!r}")
-    out: list[int] = []
-    for i, seed in enumerate(seeds):
-        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-            raise TypeError(f"{name} must hold integers; got {name}[{i}] = {seed!r}")
-        if seed < 0:
-            raise ValueError(f"{name} must hold integers >= 0; got {name}[{i}] = {seed!r}")
-        out.append(int(seed))
-    if not out:
-        raise ValueError(f"{name} must hold at least one seed; got {seeds!r}")
-    if len(set(out)) != len(out):
-        raise ValueError(f"{name} must not repeat a seed; got {out}")
-    return tuple(out)
-
-
 def _name(name: str, value: Any) -> str:
     if not isinstance(value, str) or not value.strip():
         raise TypeError(f"{name} must be a non-empty string; got {value!r}")
@@ -274,14 +257,14 @@ class BenchmarkSuite:
         if len(set(names)) != len(names):
             raise ValueError(f"sea_states must have unique names; got {names}")
         object.__setattr__(self, "sea_states", states)
-        seeds = _seed_tuple("seeds", self.seeds)
+        seeds = require_seeds("seeds", self.seeds, distinct=True)
         training = [s for s in seeds if s in TRAINING_SEEDS]
         if training:
             raise ValueError(
                 f"seeds must be held out: outside the training seeds "
                 f"{TRAINING_SEEDS.start}-{TRAINING_SEEDS.stop - 1}; got {training}"
             )
-        oracle_seeds = _seed_tuple("oracle_seeds", self.oracle_seeds)
+        oracle_seeds = require_seeds("oracle_seeds", self.oracle_seeds, distinct=True)
         shared = sorted(set(seeds) & set(oracle_seeds))
         if shared:
             raise ValueError(

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 from .envs.config import EnvConfig
 from .envs.wave_to_wire import WaveToWireEnv
 from .envs.wrappers import SeaStateObservation
+from .physics.checks import require_seeds
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -157,7 +158,7 @@ class EvaluationResult:
     decisions_per_second: NDArray[np.float64] = field(repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "seeds", _check_seeds(self.seeds))
+        object.__setattr__(self, "seeds", require_seeds("seeds", self.seeds))
         object.__setattr__(self, "episode_duration", float(self.episode_duration))
         n = len(self.seeds)
         for name in _FIGURES:
@@ -280,21 +281,6 @@ def _timed(controller: Predictor, obs: Any, state: Any, start: Any, det: bool) -
 
 
 # ---------------------------------------------------------------------------- checks
-def _check_seeds(seeds: Any) -> tuple[int, ...]:
-    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
-        raise TypeError(f"seeds must be a sequence of integers >= 0; got {seeds!r}")
-    out = []
-    for i, seed in enumerate(seeds):
-        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-            raise TypeError(f"seeds must be integers >= 0; got seeds[{i}] = {seed!r}")
-        if seed < 0:
-            raise ValueError(f"seeds must be integers >= 0; got seeds[{i}] = {seed!r}")
-        out.append(int(seed))
-    if not out:
-        raise ValueError(f"seeds must hold at least one seed; got {seeds!r}")
-    return tuple(out)
-
-
 def _check_arguments(controller: Any, env_config: Any, n_envs: Any, vec_env: Any) -> EnvConfig:
     predict = getattr(controller, "predict", None)
     if not isinstance(controller, Predictor) or not callable(predict):
@@ -373,7 +359,7 @@ def evaluate(
         If ``seeds`` is empty or holds a negative seed, ``n_envs < 1`` or ``vec_env``
         is unknown.
     """
-    seeds = _check_seeds(seeds)
+    seeds = require_seeds("seeds", seeds)
     env_config = _check_arguments(controller, env_config, n_envs, vec_env)
     n = min(int(n_envs), len(seeds))
     bar = _progress_bar(len(seeds)) if progress else None

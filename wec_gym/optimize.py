@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 from tqdm.auto import tqdm
 
-from .physics.checks import require_time_step
+from .physics.checks import require_seeds, require_time_step
 from .physics.config import GeneratorPTO, WECConfig
 from .physics.constants import DEFAULT_RESISTANCE_RANGE
 from .physics.hydro import HydroData
@@ -443,23 +443,6 @@ def _sea_state_axis(name: str, values: object, quantity: str, unit: str) -> list
             )
         axis.append(float(value))
     return axis
-
-
-def _seed_list(seeds: object) -> list[int]:
-    """The wave seeds as ints: a non-empty sequence of whole numbers >= 0."""
-    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
-        raise TypeError(f"seeds must be a sequence of whole numbers >= 0; got {seeds!r}")
-    items = list(seeds)
-    if not items:
-        raise ValueError(f"seeds must hold at least one whole number >= 0; got {seeds!r}")
-    for i, seed in enumerate(items):
-        whole = isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_))
-        if not (whole and seed >= 0):
-            error = ValueError if whole else TypeError
-            raise error(
-                f"seeds[{i}] = {seed!r} is not a seed: seeds must be whole numbers (int) >= 0"
-            )
-    return [int(s) for s in items]
 
 
 def _check_workers(workers: object) -> None:
@@ -933,7 +916,7 @@ def sweep_sea_states(
                 raise ValueError(
                     f"sea state (Hs={h:g} m, Tp={t:g} s) of the grid: {error}"
                 ) from None
-    seed_values = _seed_list(seeds)
+    seed_values = list(require_seeds("seeds", seeds))
     shortest = 4.0 * max(tp_values)
     if not _is_real(duration):
         raise TypeError(f"duration must be a real number > 4 * max(Tp) s; got {duration!r}")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -19,6 +20,7 @@ __all__ = [
     "require_integer",
     "require_number",
     "require_seed",
+    "require_seeds",
     "require_time_step",
     "steps_per_interval",
 ]
@@ -136,6 +138,40 @@ def require_seed(name: str, seed: Any) -> Any:
     if seed < 0:
         raise ValueError(f"{name} must be an integer >= 0; got {seed!r}")
     return int(seed)
+
+
+def require_seeds(name: str, seeds: Any, *, distinct: bool = False) -> tuple[int, ...]:
+    """Check a non-empty sequence of wave seeds, each a whole number >= 0.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the messages.
+    seeds : sequence of int
+        The seeds; bools, floats and strings are refused (TypeError).
+    distinct : bool
+        Whether a repeated seed is refused (ValueError).
+
+    Returns
+    -------
+    tuple of int
+    """
+    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
+        raise TypeError(f"{name} must be a sequence of whole numbers >= 0; got {seeds!r}")
+    items = list(seeds)
+    if not items:
+        raise ValueError(f"{name} must hold at least one whole number >= 0; got {seeds!r}")
+    for i, seed in enumerate(items):
+        whole = isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_))
+        if not (whole and seed >= 0):
+            error = ValueError if whole else TypeError
+            raise error(
+                f"{name}[{i}] = {seed!r} is not a seed: {name} must be whole numbers (int) >= 0"
+            )
+    out = tuple(int(s) for s in items)
+    if distinct and len(set(out)) != len(out):
+        raise ValueError(f"{name} must not repeat a seed; got {list(out)}")
+    return out
 
 
 def require_time_step(name: str, dt: Any) -> float:

@@ -394,13 +394,16 @@ def wave_to_wire_run(
                 for k in range(3):
                     i_use[k] = g * (b[k] - mean_b)
                     i_new[k] = 2.0 * i_use[k] - i_old[k]
-                p_load = r_star * (i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2)
                 sq = i_use[0] ** 2 + i_use[1] ** 2 + i_use[2] ** 2
+                p_load = r_star * sq
                 work[STATOR_COPPER_LOSS] += dt * r_stator * sq
                 work[CABLE_COPPER_LOSS] += dt * r_cable * sq
                 work[LOAD_ENERGY] += dt * p_load
             else:
-                # the bridge: one midpoint step if it stays consistent, else sub-steps
+                # the bridge: one midpoint step if it stays consistent, else sub-steps. The
+                # midpoint step is _bridge_substep(midpoint=True) and its energies
+                # _bridge_energy, written out here: calling them on this path (98 % of
+                # steps) measured 14 % slower for the coupled kernel.
                 for k in range(3):
                     b[k] = emf[k] + l_eff * i_old[k]
                 y_dc = 1.0 / r_load
