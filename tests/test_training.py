@@ -110,3 +110,22 @@ def test_the_zoo_hyperparameter_file_trains_through_rl_zoo3(tmp_path):
     )  # fmt: skip
     assert out.returncode == 0, out.stderr[-2000:]
     assert list(tmp_path.glob("ppo/wec_gym-WaveToWire-v0_1/*.zip"))
+
+
+def test_full_benchmark_retrains_a_policy_from_its_recorded_command(tmp_path):
+    """wec-gym benchmark --full remakes a shipped policy with the command in its config."""
+    from training.benchmark_cli import _retrain
+
+    command = (
+        "wec-gym train --algo ppo --timesteps 128 --set n_envs=2 n_steps=64 batch_size=64 "
+        "n_epochs=1 --env-kwargs warmup=10.0 episode_duration=30.0 --eval-seeds 900 "
+        "--eval-freq 128 --checkpoint-freq 128 --no-progress"
+    )
+    shipped = tmp_path / "shipped" / "tiny"
+    shipped.mkdir(parents=True)
+    (shipped / "config.json").write_text(json.dumps({"command": command}))
+    (run,) = _retrain([shipped], tmp_path / "runs", progress=False)
+    assert run == tmp_path / "runs" / "tiny"
+    config = json.loads((run / "config.json").read_text())
+    assert config["command"] == command and config["total_timesteps"] == 128
+    assert config["env_config"]["warmup"] == 10.0 and (run / "best_model.zip").is_file()

@@ -59,7 +59,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _retrain(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
     """Train each policy again from scratch with the command its config records."""
-    from .train import train
+    from wec_gym.cli import build_parser
+
+    from .cli import train_from_args
 
     out = []
     for policy in policy_dirs:
@@ -67,23 +69,13 @@ def _retrain(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
         command = config.get("command")
         if not command:
             raise ValueError(f"{policy / 'config.json'} records no command to retrain it with")
-        args = shlex.split(command)
         run_dir = runs / policy.name
         print(f"retraining {policy.name}: {command} (into {run_dir})", file=sys.stderr)
-        from wec_gym.cli import build_parser
-
-        parsed = build_parser().parse_args(args[1:])
-        from .train import parse_overrides
-
-        train(
-            parsed.algo, parsed.env, run_dir=run_dir, hyperparams_file=parsed.conf_file,
-            overrides=parse_overrides(parsed.set), env_kwargs=parse_overrides(parsed.env_kwargs),
-            total_timesteps=parsed.timesteps, seed=parsed.seed, eval_seeds=parsed.eval_seeds,
-            eval_freq=parsed.eval_freq, checkpoint_freq=parsed.checkpoint_freq,
-            resume=(run_dir / "checkpoints" / "state.json").is_file(), progress=progress,
-            command=command,
-        )  # fmt: skip
-        out.append(run_dir)
+        parsed = build_parser().parse_args(shlex.split(command)[1:])
+        resume = (run_dir / "checkpoints" / "state.json").is_file()
+        out.append(
+            train_from_args(parsed, command, run_dir=run_dir, resume=resume, progress=progress)
+        )
     return out
 
 

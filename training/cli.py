@@ -7,7 +7,7 @@ import shlex
 import sys
 from pathlib import Path
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "default_run_dir", "run", "train_from_args"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -56,23 +56,46 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run ``wec-gym train``; returns the exit status."""
+def default_run_dir(args: argparse.Namespace) -> Path:
+    """``--run-dir``, or ``runs/<algo>-<env>-seed<seed>``."""
+    if args.run_dir is not None:
+        return Path(args.run_dir)
+    return Path("runs") / f"{args.algo}-{args.env.split('/')[-1]}-seed{args.seed}"
+
+
+def train_from_args(
+    args: argparse.Namespace, command: str, *, run_dir: Path | None = None,
+    resume: bool | None = None, progress: bool | None = None,
+) -> Path:  # fmt: skip
+    """Run :func:`training.train.train` with the options of ``wec-gym train``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed ``wec-gym train`` options.
+    command : str
+        The command line, recorded in the run's ``config.json``.
+    run_dir, resume, progress : optional
+        Replace ``--run-dir``, ``--resume`` and ``--no-progress``.
+    """
     from .train import parse_overrides, train
 
-    overrides = parse_overrides(args.set, "--set")
-    env_kwargs = parse_overrides(args.env_kwargs, "--env-kwargs")
-    run_dir = args.run_dir or Path("runs") / (
-        f"{args.algo}-{args.env.split('/')[-1]}-seed{args.seed}"
-    )
+    return train(
+        args.algo, args.env, run_dir=default_run_dir(args) if run_dir is None else run_dir,
+        hyperparams_file=args.conf_file, overrides=parse_overrides(args.set, "--set"),
+        env_kwargs=parse_overrides(args.env_kwargs, "--env-kwargs"),
+        total_timesteps=args.timesteps, seed=args.seed, eval_seeds=args.eval_seeds,
+        eval_freq=args.eval_freq, checkpoint_freq=args.checkpoint_freq,
+        resume=args.resume if resume is None else resume,
+        progress=(not args.no_progress) if progress is None else progress, command=command,
+    )  # fmt: skip
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``wec-gym train``; returns the exit status."""
+    run_dir = default_run_dir(args)
     try:
-        out = train(
-            args.algo, args.env, run_dir=run_dir, hyperparams_file=args.conf_file,
-            overrides=overrides, env_kwargs=env_kwargs, total_timesteps=args.timesteps,
-            seed=args.seed, eval_seeds=args.eval_seeds, eval_freq=args.eval_freq,
-            checkpoint_freq=args.checkpoint_freq, resume=args.resume,
-            progress=not args.no_progress, command=shlex.join(["wec-gym", *sys.argv[1:]]),
-        )  # fmt: skip
+        out = train_from_args(args, shlex.join(["wec-gym", *sys.argv[1:]]))
     except KeyboardInterrupt:
         print(
             f"wec-gym: interrupted; the checkpoint in {run_dir}/checkpoints is saved: run "
