@@ -44,7 +44,7 @@ from .kernel_reference import control_interval_reference, wave_to_wire_run_refer
 from .radiation import impulse_response
 from .results import Drive, PTOKind, SimulationResult
 from .signals import HermiteTable, cosine_ramp
-from .stability import MotionGuard, _suspects, check_time_step
+from .stability import MotionGuard, check_time_step, likely_causes
 from .waves import Wave, WaveComponents
 
 __all__ = [
@@ -441,7 +441,7 @@ class Simulator:
         ):
             raise FloatingPointError(
                 f"the simulation diverged before t = {self.time:g} s. Likely cause: "
-                f"{_suspects(self.config) or 'a time step too long for this converter'}"
+                f"{likely_causes(self.config) or 'a time step too long for this converter'}"
             )
         if self.motion is None:
             self._guard.check(self.plant_state, self.time)

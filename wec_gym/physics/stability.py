@@ -25,7 +25,7 @@ from .kernel_interface import (
     PlantState,
 )
 
-__all__ = ["MotionGuard", "check_time_step", "mechanical_energy", "step_rates"]
+__all__ = ["MotionGuard", "check_time_step", "likely_causes", "mechanical_energy", "step_rates"]
 
 #: ``dt`` times a damping rate above this makes the explicit part of the step unstable
 #: (forward Euler's bound is 2, RK4's about 2.79 on the real axis): with margin.
@@ -77,7 +77,7 @@ def check_time_step(config: WECConfig, model: PlantModel, dt: float) -> None:
                 f"dt = {dt:g} s is too long for this converter: its {cause} is "
                 f"{rate:.3g} 1/s, which needs dt <= {limit / rate:.3g} s for a stable step "
                 f"(dt x rate <= {limit:g}); shorten dt or check the configuration "
-                f"({_suspects(config) or 'no unusual parameter found'})"
+                f"({likely_causes(config) or 'no unusual parameter found'})"
             )
 
 
@@ -118,7 +118,7 @@ class MotionGuard:
             raise FloatingPointError(
                 f"the buoy's heave reached {z:.3g} m at t = {time:g} s, beyond the water "
                 f"depth {self._depth:g} m: the motion ran away. Likely cause: "
-                f"{_suspects(self._config) or 'a wave or force far outside the linear model'}"
+                f"{likely_causes(self._config) or 'a wave or force far outside the linear model'}"
             )
         w = state.work.tolist()
         excitation, radiated, pto, extra = (
@@ -132,11 +132,11 @@ class MotionGuard:
             raise FloatingPointError(
                 f"the buoy's energy changed by {change:.4g} J by t = {time:g} s while the "
                 f"forces on it did {supplied:.4g} J of work: the step is unstable. Likely "
-                f"cause: {_suspects(self._config) or 'a time step too long for this converter'}"
+                f"cause: {likely_causes(self._config) or 'a time step too long for this converter'}"
             )
 
 
-def _suspects(config: WECConfig) -> str:
+def likely_causes(config: WECConfig) -> str:
     """Parameters that make a run unstable or unphysical, as text."""
     found = []
     extra = config.extra_force
