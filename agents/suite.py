@@ -134,22 +134,14 @@ def default_controllers(
             f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
         )
     switching_factory: Callable[[EnvConfig], Predictor]
-    if isinstance(switching, str):
-        if switching == "tuned":
-            switching_factory = SwitchingFactory()
-        elif switching == "fixed":
-            r_acc, r_dec = FIXED_SWITCHING_RESISTANCES
-
-            def switching_factory(cfg: EnvConfig) -> Predictor:
-                return SwitchingLoadAgent(r_acc, r_dec, cfg)
-        else:
-            raise ValueError(
-                f"switching must be 'tuned', 'fixed' or (R_accelerating, R_decelerating) "
-                f"[ohm]; got {switching!r}"
-            )
+    if isinstance(switching, str) and switching == "tuned":
+        switching_factory = SwitchingFactory()
     else:
+        pair = FIXED_SWITCHING_RESISTANCES if switching == "fixed" else switching
         try:
-            r_acc, r_dec = (float(r) for r in switching)
+            if isinstance(pair, str):
+                raise TypeError(pair)
+            r_acc, r_dec = (float(r) for r in pair)
         except (TypeError, ValueError):
             raise ValueError(
                 f"switching must be 'tuned', 'fixed' or (R_accelerating, R_decelerating) "
