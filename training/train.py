@@ -26,7 +26,6 @@ import math
 import subprocess
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -139,27 +138,8 @@ def _git_commit() -> str:
     return out.stdout.strip() or "unknown"
 
 
-@dataclass
-class _Normalised:
-    """A Predictor of the model being trained, normalising observations as it does."""
-
-    model: Any
-    venv: Any
-    deterministic: bool = True
-
-    def predict(
-        self,
-        observation: Any,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = True,
-    ) -> tuple[Any, Any]:
-        obs = self.venv.normalize_obs(np.asarray(observation)) if self.venv else observation
-        return self.model.predict(obs, state=state, episode_start=episode_start,
-                                  deterministic=True)  # fmt: skip
-
-
 def _make_callback(
+    algo: str,
     run_dir: Path,
     env_config: EnvConfig,
     eval_seeds: Sequence[int],
@@ -183,7 +163,7 @@ def _make_callback(
             n = self.model.num_timesteps
             if n - self.last_eval >= eval_freq:
                 self.last_eval = n
-                _evaluate_and_keep(self.model, run_dir, env_config, eval_seeds, curve, self)
+                _evaluate_and_keep(algo, self.model, run_dir, env_config, eval_seeds, curve, self)
             if n - self.last_checkpoint >= checkpoint_freq:
                 self.last_checkpoint = n
                 save_checkpoint(self.model, run_dir, curve)
@@ -193,6 +173,7 @@ def _make_callback(
 
 
 def _evaluate_and_keep(
+    algo: str,
     model: Any,
     run_dir: Path,
     env_config: EnvConfig,
@@ -200,9 +181,16 @@ def _evaluate_and_keep(
     curve: list[dict[str, float]],
     callback: Any,
 ) -> None:
+    from agents.policies import ObservationNormalization, RLPolicy
+
     venv = model.get_env()
-    normaliser = venv if hasattr(venv, "normalize_obs") else None
-    result = evaluate(_Normalised(model, normaliser), env_config, eval_seeds)
+    normaliser = venv if hasattr(venv, "obs_rms") else None
+    policy = RLPolicy(
+        model, env_config, algo=algo, name=run_dir.name,
+        normalization=ObservationNormalization.from_vec_normalize(normaliser)
+        if normaliser is not None else None,
+    )  # fmt: skip
+    result = evaluate(policy, env_config, eval_seeds)
     power = float(result.mean_load_power.mean())
     row = {
         "timesteps": float(model.num_timesteps),
@@ -406,7 +394,9 @@ def train(
             options = normalize if isinstance(normalize, Mapping) else {}
             venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
         model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
-    callback = _make_callback(run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve)
+    callback = _make_callback(
+        algo, run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve
+    )
     remaining = budget - int(model.num_timesteps)
     try:
         if remaining > 0:
@@ -418,7 +408,7 @@ def train(
         save_checkpoint(model, run_dir, curve)
         raise
     if not curve or curve[-1]["timesteps"] < model.num_timesteps:
-        _evaluate_and_keep(model, run_dir, env_config, eval_seeds, curve, callback)
+        _evaluate_and_keep(algo, model, run_dir, env_config, eval_seeds, curve, callback)
     save_checkpoint(model, run_dir, curve)
     model.save(run_dir / "model.zip")
     if normalize:
