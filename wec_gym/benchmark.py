@@ -45,8 +45,7 @@ from numpy.typing import NDArray
 from .envs.config import EnvConfig
 from .envs.sea_states import RegularSea, SeaState
 from .envs.wave_to_wire import WaveToWireEnv, resistance_to_action
-from .envs.wrappers import SeaStateObservation
-from .evaluation import EvaluationResult, Predictor, evaluate, observes_sea_state
+from .evaluation import EvaluationResult, Predictor, evaluate, wrap_for
 from .optimize import golden_section_maximum, optimize_load
 from .physics.checks import require_in_range, require_seeds
 from .physics.waves import IrregularWave
@@ -1096,9 +1095,7 @@ def _record_trace(
     name: str, sea: str, controller: Predictor, env_config: EnvConfig, seed: int
 ) -> Trace:
     """Step one episode as ``evaluate`` does and keep a window of at most 60 s."""
-    env: Any = WaveToWireEnv(env_config=env_config)
-    if observes_sea_state(controller):
-        env = SeaStateObservation(env)
+    env: Any = wrap_for(controller, WaveToWireEnv(env_config=env_config))
     steps = env_config.episode_steps
     window = min(steps, max(1, round(TRACE_WINDOW / env_config.ctrl_dt)))
     first = min(round(TRACE_START / env_config.ctrl_dt), steps - window)

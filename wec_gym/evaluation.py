@@ -33,7 +33,7 @@ from .physics.checks import require_seeds
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["EvaluationResult", "Predictor", "evaluate", "observes_sea_state"]
+__all__ = ["EvaluationResult", "Predictor", "evaluate", "observes_sea_state", "wrap_for"]
 
 #: Vector envs of stable-baselines3 that :func:`evaluate` can run sub-envs in.
 VEC_ENVS = ("dummy", "subproc")
@@ -51,6 +51,12 @@ class Predictor(Protocol):
     the observation with :class:`~wec_gym.envs.SeaStateObservation` appended (the
     episode's true ``[Hs [m], Tp [s]]`` as its last two entries). Without the attribute
     it is taken to be ``False``.
+
+    A reference controller that is told more than any sensor could (the future wave, the
+    plant's state) sets ``env_wrapper``: a picklable callable ``env -> env`` that wraps
+    each env it runs in (the plant itself, before the episode bookkeeping), so that the
+    privileged information arrives in the observation, also in a vector env of
+    subprocesses (:func:`wrap_for`).
     """
 
     def predict(
@@ -95,6 +101,31 @@ def observes_sea_state(controller: object) -> bool:
     convention; ``False`` when it is absent.
     """
     return bool(getattr(controller, "observes_sea_state", False))
+
+
+def wrap_for(controller: object, env: gym.Env[Any, Any]) -> gym.Env[Any, Any]:
+    """``env`` as ``controller`` must see it: with its ``env_wrapper`` and the sea state.
+
+    Parameters
+    ----------
+    controller : Predictor
+        Reads the optional attributes ``env_wrapper`` (callable ``env -> env``) and
+        ``observes_sea_state`` (:class:`~wec_gym.envs.SeaStateObservation`, applied
+        outside the former).
+    env : gymnasium.Env
+        The plant, a :class:`~wec_gym.envs.WaveToWireEnv`.
+    """
+    wrapper = getattr(controller, "env_wrapper", None)
+    if wrapper is not None:
+        if not callable(wrapper):
+            raise TypeError(
+                "controller.env_wrapper must be a callable env -> env; got "
+                f"{type(wrapper).__name__}"
+            )
+        env = wrapper(env)
+    if observes_sea_state(controller):
+        env = SeaStateObservation(env)
+    return env
 
 
 # ---------------------------------------------------------------------------- results
@@ -250,12 +281,21 @@ class _SeededEpisodes(gym.Wrapper[Any, Any, Any, Any]):
         return obs, reward, terminated, truncated, info
 
 
-def _make_env(env_config: EnvConfig, seeds: Sequence[int], sea_state: bool) -> gym.Env[Any, Any]:
-    """The env stack of one (sub-)env: the plant, the sea state if asked, the seed list."""
-    env: gym.Env[Any, Any] = WaveToWireEnv(env_config=env_config)
-    if sea_state:
-        env = SeaStateObservation(env)
+def _make_env(
+    env_config: EnvConfig, seeds: Sequence[int], controller: object
+) -> gym.Env[Any, Any]:
+    """The env stack of one (sub-)env: the plant as ``controller`` sees it, the seed list."""
+    env = wrap_for(controller, WaveToWireEnv(env_config=env_config))
     return _SeededEpisodes(env, seeds, env_config.episode_steps)
+
+
+class _ControllerView:
+    """What a sub-env needs of the controller (its wrappers), without the controller
+    itself, which need not pickle (a torch policy)."""
+
+    def __init__(self, controller: object) -> None:
+        self.env_wrapper = getattr(controller, "env_wrapper", None)
+        self.observes_sea_state = observes_sea_state(controller)
 
 
 def _figures(totals: _EpisodeTotals, ctrl_dt: float, predict_time: float) -> list[float]:
@@ -322,7 +362,8 @@ def evaluate(
     controller's ``state`` is carried from call to call and ``episode_start`` is
     ``True`` at the first observation of every episode, as in stable-baselines3's
     ``evaluate_policy``. A controller with ``observes_sea_state = True`` sees the
-    observation with :class:`~wec_gym.envs.SeaStateObservation` appended.
+    observation with :class:`~wec_gym.envs.SeaStateObservation` appended, and one with
+    an ``env_wrapper`` runs in envs that it wraps (:func:`wrap_for`).
 
     Parameters
     ----------
@@ -388,7 +429,7 @@ def _progress_bar(total: int) -> Any:
 def _run_single(
     controller: Predictor, env_config: EnvConfig, seeds: tuple[int, ...], det: bool, bar: Any
 ) -> list[list[float]]:
-    env = _make_env(env_config, seeds, observes_sea_state(controller))
+    env = _make_env(env_config, seeds, controller)
     rows = []
     try:
         state: Any = None
@@ -422,10 +463,10 @@ def _run_vector(
 ) -> list[list[float]]:
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    sea_state = observes_sea_state(controller)
+    view = _ControllerView(controller)
     positions = [list(range(i, len(seeds), n)) for i in range(n)]
     env_fns: list[Callable[[], gym.Env[Any, Any]]] = [
-        partial(_make_env, env_config, [seeds[k] for k in where], sea_state) for where in positions
+        partial(_make_env, env_config, [seeds[k] for k in where], view) for where in positions
     ]
     vec = DummyVecEnv(env_fns) if vec_env == "dummy" else SubprocVecEnv(env_fns)
     rows: list[list[float] | None] = [None] * len(seeds)

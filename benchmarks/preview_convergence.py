@@ -1,0 +1,127 @@
+"""Convergence of the clairvoyant preview reference in its search settings.
+
+Runs :class:`agents.preview.PreviewAgent` on full episodes (300 s after 60 s warm-up, the
+quick suite's episodes) of two sea states, varying one setting at a time from a base
+(horizon, candidates per interval, sweeps of coordinate descent per interval, look-ahead
+step), and reports the load power against the golden-section oracle's constant on the
+same waves. Each finished run is appended to ``<output>.jsonl`` at once, and a run
+already there is not repeated, so the study resumes where it stopped; the markdown
+table is written at the end.
+
+Run: ``python benchmarks/preview_convergence.py --output docs/preview_convergence.md``
+(about 40 min on one core; ``--seeds``, ``--duration`` for less).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.preview import PreviewAgent
+from wec_gym.benchmark import QUICK, BenchmarkSeaState, BenchmarkSuite, reference_loads
+from wec_gym.envs import SeaState
+from wec_gym.evaluation import evaluate
+
+BASE = {"horizon": 4.0, "candidates": 8, "sweeps": 1, "lookahead_dt": 5e-3}
+VARIATIONS: dict[str, tuple[Any, ...]] = {
+    "horizon": (1.0, 2.0, 3.0, 5.0, 6.0),
+    "candidates": (4, 6, 12),
+    "sweeps": (2,),
+    "lookahead_dt": (2.5e-3, 1e-3),
+}
+SEA_STATES = (
+    QUICK.sea_state("seed-irregular"),
+    BenchmarkSeaState(
+        "hs1.5-tp9", SeaState(Hs=1.5, Tp=9.0), description="Pierson-Moskowitz, Hs 1.5 m, Tp 9 s"
+    ),
+)
+
+
+def settings_list() -> list[dict[str, Any]]:
+    """The base settings, then each variation of one setting."""
+    out = [dict(BASE)]
+    for key, values in VARIATIONS.items():
+        out += [dict(BASE, **{key: v}) for v in values]
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--output", type=Path, default=Path("docs/preview_convergence.md"))
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1000])
+    parser.add_argument("--duration", type=float, default=300.0)
+    args = parser.parse_args(argv)
+    journal = args.output.with_suffix(".jsonl")
+    done: dict[str, dict[str, Any]] = {}
+    if journal.exists():
+        for line in journal.read_text().splitlines():
+            if line.strip():
+                row = json.loads(line)
+                done[row["key"]] = row
+    suite = BenchmarkSuite(
+        "preview-convergence", SEA_STATES, seeds=tuple(args.seeds),
+        episode_duration=args.duration, warmup=QUICK.warmup,
+    )  # fmt: skip
+    for sea in SEA_STATES:
+        cfg = suite.env_config_for(sea)
+        ref = reference_loads(suite, sea)
+        oracle_key = json.dumps([sea.name, "oracle", args.seeds, args.duration])
+        if oracle_key not in done:
+            from agents.baselines import ConstantLoadAgent
+
+            oracle = evaluate(ConstantLoadAgent(ref.oracle_resistance, cfg), cfg, args.seeds)
+            row = {"key": oracle_key, "sea": sea.name, "power": oracle.mean_load_power.tolist()}
+            done[oracle_key] = row
+            with journal.open("a") as f:
+                f.write(json.dumps(row) + "\n")
+        oracle_power = np.array(done[oracle_key]["power"])
+        for settings in settings_list():
+            key = json.dumps([sea.name, settings, args.seeds, args.duration], sort_keys=True)
+            if key in done:
+                continue
+            t0 = time.perf_counter()
+            result = evaluate(PreviewAgent(cfg, **settings), cfg, args.seeds)
+            wall = (time.perf_counter() - t0) / len(args.seeds)
+            row = {
+                "key": key, "sea": sea.name, "settings": settings,
+                "power": result.mean_load_power.tolist(),
+                "ratio": (result.mean_load_power / oracle_power).tolist(),
+                "wall_per_episode": wall,
+            }  # fmt: skip
+            done[key] = row
+            with journal.open("a") as f:
+                f.write(json.dumps(row) + "\n")
+            print(f"{sea.name} {settings}: ratio {np.mean(row['ratio']):.4f}, {wall:.0f} s")
+    lines = [
+        "# Convergence of the clairvoyant preview reference",
+        "",
+        f"Written by `python benchmarks/preview_convergence.py` (seeds {args.seeds}, "
+        f"{args.duration:g} s episodes after {QUICK.warmup:g} s warm-up, the suite env's "
+        "0.25 s control interval). Ratio: load power over the golden-section oracle's on "
+        "the same waves. Wall: seconds per episode on one core. One setting varies at a "
+        f"time from the base {BASE}.",
+        "",
+        "| sea state | horizon [s] | candidates | sweeps | look-ahead dt [ms] | P_load [W] "
+        "| ratio to oracle | wall [s] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in done.values():
+        if "settings" not in row:
+            continue
+        s = row["settings"]
+        lines.append(
+            f"| {row['sea']} | {s['horizon']:g} | {s['candidates']} | {s['sweeps']} | "
+            f"{1e3 * s['lookahead_dt']:g} | {np.mean(row['power']):.1f} | "
+            f"{np.mean(row['ratio']):.4f} | {row['wall_per_episode']:.0f} |"
+        )
+    args.output.write_text("\n".join(lines) + "\n")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
