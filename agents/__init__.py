@@ -16,6 +16,7 @@ from .baselines import (
     tune_switching_agent,
 )
 from .policies import ObservationNormalization, RLPolicy, load_policy
+from .preview import PreviewAgent, PreviewObservation
 from .suite import default_controllers
 
 __all__ = [
@@ -25,6 +26,8 @@ __all__ = [
     "EstimatorMemory",
     "ObservationNormalization",
     "OptimalResistanceTable",
+    "PreviewAgent",
+    "PreviewObservation",
     "RLPolicy",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",

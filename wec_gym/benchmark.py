@@ -19,6 +19,13 @@ wave realisations (common random numbers), and adds two reference rows per sea s
     waves, so its margin over the oracle shows how much of a "win" over the oracle a
     constant load could already explain.
 
+A controller of the run may be named its *ceiling* (``run(..., ceiling=name)``): a
+non-causal reference such as the clairvoyant preview of :mod:`agents.preview`. Every
+row then also reads as the share of the gap between the oracle and the ceiling that it
+closes (:meth:`BenchmarkResult.gap_closed`). On regular waves the report adds the linear
+frequency-domain yardstick of the buoy: the mechanical power of the best passive linear
+damper and of complex-conjugate control (:func:`wec_gym.physics.regular_wave_bounds`).
+
 :func:`write_report` writes the result as Markdown (tables and a summary written from
 the numbers), JSON, CSV and PNG figures. This module imports neither torch nor
 stable-baselines3 (the vector envs of the latter only when ``n_envs > 1``) nor the
@@ -48,6 +55,7 @@ from .envs.wave_to_wire import WaveToWireEnv, resistance_to_action
 from .evaluation import EvaluationResult, Predictor, evaluate, wrap_for
 from .optimize import golden_section_maximum, optimize_load
 from .physics.checks import require_in_range, require_seeds
+from .physics.frequency_domain import RegularWaveBounds, regular_wave_bounds
 from .physics.waves import IrregularWave
 
 __all__ = [
@@ -67,6 +75,7 @@ __all__ = [
     "reference_loads",
     "run",
     "write_report",
+    "yardstick",
 ]
 
 #: Wave seeds reserved for training; evaluation seeds must lie outside them.
@@ -575,6 +584,31 @@ def reference_loads(
     return loads
 
 
+def yardstick(suite: BenchmarkSuite, sea: BenchmarkSeaState) -> RegularWaveBounds | None:
+    """The linear frequency-domain power bounds of the suite's buoy in a regular sea state.
+
+    From the suite's plant (its hydrodynamics, moving mass and hydrostatic plus extra
+    linear stiffness): the best passive linear damper's and complex-conjugate control's
+    mean mechanical power [W]
+    (:func:`~wec_gym.physics.frequency_domain.regular_wave_bounds`). ``None`` for
+    irregular or drifting seas, and for plants with extra damping or drag (no single
+    linear bound).
+    """
+    if not isinstance(sea.sea_state, RegularSea) or sea.sea_state_drift != 0.0:
+        return None
+    config = suite.env_config.config
+    extra = config.extra_force
+    stiffness = config.buoy.hydrostatic_stiffness
+    if extra is not None:
+        if extra.damping != 0.0 or extra.quadratic_drag != 0.0:
+            return None
+        stiffness += extra.stiffness
+    return regular_wave_bounds(
+        config.hydro, sea.sea_state.omega, sea.sea_state.amplitude, config.buoy.moving_mass,
+        stiffness,
+    )  # fmt: skip
+
+
 # ---------------------------------------------------------------------------- results
 #: Columns of the tables: (key, header, unit, format).
 _COLUMNS = (
@@ -588,6 +622,8 @@ _COLUMNS = (
     ("max_stroke_m", "max stroke", "m", "{:.3f}"),
     ("decisions_per_second", "decisions/s", "1/s", "{:.3g}"),
 )
+#: The column of the share of the oracle-to-ceiling gap a controller closes.
+_GAP_COLUMN = ("gap_closed", "gap closed", "-", "{:.3f}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -707,7 +743,11 @@ class BenchmarkResult:
         ``type`` (class name), ``run_dir`` (a trained policy's run directory, or
         ``None``) and ``own_env_config`` (whether it ran on its own env config).
     traces : tuple of Trace
-        Recorded windows for the report (the best trained policy, the best controller and the oracle).
+        Recorded windows for the report (the best trained policy, the best controller,
+        the ceiling and the oracle).
+    ceiling : str or None
+        The controller that is the ceiling of the gap-closed column (``None``: no such
+        column).
     wall_time : float
         Wall-clock time of the whole run [s].
     package_version : str
@@ -719,6 +759,7 @@ class BenchmarkResult:
     references: dict[str, ReferenceLoads]
     controllers: dict[str, dict[str, Any]]
     traces: tuple[Trace, ...] = ()
+    ceiling: str | None = None
     wall_time: float = 0.0
     package_version: str = ""
 
@@ -752,16 +793,45 @@ class BenchmarkResult:
         )
 
     def best_controller(self) -> str | None:
-        """The non-reference controller with the highest :meth:`mean_ratio` (``None`` if none)."""
-        names = [n for n in self.controller_names if n not in REFERENCES]
+        """The controller, neither a reference nor the ceiling, with the highest
+        :meth:`mean_ratio` (``None`` if none)."""
+        names = [n for n in self.controller_names if n not in REFERENCES and n != self.ceiling]
         if not names:
             return None
         return max(names, key=self.mean_ratio)
 
+    def gap_closed(self, sea_state: str, controller: str) -> float:
+        """Share of the gap between the oracle and the ceiling that a controller closes [-].
+
+        ``(r - 1) / (r_ceiling - 1)`` with ``r`` the controller's ratio to the oracle
+        (mean over the seeds) and ``r_ceiling`` the ceiling's: 0 at the oracle, 1 at
+        the ceiling, negative below the oracle. NaN without a ceiling, or where the
+        ceiling is not above the oracle.
+        """
+        if self.ceiling is None:
+            return math.nan
+        top = self.row(sea_state, self.ceiling).summary()["ratio_to_oracle"] - 1.0
+        if not top > 0.0:
+            return math.nan
+        return (self.row(sea_state, controller).summary()["ratio_to_oracle"] - 1.0) / top
+
+    def _figures(self, sea_state: str, controller: str) -> dict[str, float]:
+        """A row's summary with its gap closed (when there is a ceiling)."""
+        summary = self.row(sea_state, controller).summary()
+        if self.ceiling is not None:
+            summary["gap_closed"] = self.gap_closed(sea_state, controller)
+        return summary
+
+    def _columns(self) -> tuple[tuple[str, str, str, str], ...]:
+        if self.ceiling is None:
+            return _COLUMNS
+        return (*_COLUMNS[:4], _GAP_COLUMN, *_COLUMNS[4:])
+
     # ------------------------------------------------------------------ output
     def table(self) -> str:
         """The rows as fixed-width text, one block per sea state."""
-        headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in _COLUMNS]
+        columns = self._columns()
+        headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
         lines = [
             f"Benchmark suite {self.suite.name!r}: seeds {list(self.suite.seeds)}, "
             f"{self.suite.episode_duration:g} s episodes after {self.suite.warmup:g} s warm-up"
@@ -776,10 +846,7 @@ class BenchmarkResult:
             )
             cells = [
                 [name]
-                + [
-                    fmt.format(self.row(sea.name, name).summary()[key])
-                    for key, _, _, fmt in _COLUMNS
-                ]
+                + [fmt.format(self._figures(sea.name, name)[key]) for key, _, _, fmt in columns]
                 for name in self.controller_names
             ]
             widths = [max(len(h), *(len(c[i]) for c in cells)) for i, h in enumerate(headers)]
@@ -809,6 +876,16 @@ class BenchmarkResult:
                 "controllers": self.controllers,
                 "references": {k: v.to_dict() for k, v in self.references.items()},
                 "mean_ratio": {n: self.mean_ratio(n) for n in self.controller_names},
+                "ceiling": self.ceiling,
+                "gap_closed": {
+                    sea: {n: self.gap_closed(sea, n) for n in self.controller_names}
+                    for sea in self.sea_state_names
+                },
+                "yardsticks": {
+                    sea.name: dataclasses.asdict(bounds)
+                    for sea in self.suite.sea_states
+                    if (bounds := yardstick(self.suite, sea)) is not None
+                },
                 "rows": [row.to_dict() for row in self.rows],
                 "traces": [trace.to_dict() for trace in self.traces],
             }
@@ -831,7 +908,7 @@ class BenchmarkResult:
         """
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        keys = [key for key, _, _, _ in _COLUMNS]
+        keys = [key for key, _, _, _ in self._columns()]
         writer.writerow(
             [
                 "sea_state",
@@ -847,7 +924,7 @@ class BenchmarkResult:
         )
         for row in self.rows:
             sea = self.suite.sea_state(row.sea_state)
-            summary = row.summary()
+            summary = self._figures(row.sea_state, row.controller)
             writer.writerow(
                 [
                     sea.name, sea.sea_state.Hs, sea.sea_state.Tp, sea.sea_state.spectrum,
@@ -933,6 +1010,7 @@ def run(
     progress: bool = True,
     n_envs: int = 1,
     trace: bool = True,
+    ceiling: str | None = None,
 ) -> BenchmarkResult:
     """Score controllers on every sea state of a suite against the golden-section oracle.
 
@@ -960,8 +1038,14 @@ def run(
     n_envs : int
         Sub-envs of each evaluation (see :func:`~wec_gym.evaluation.evaluate`).
     trace : bool
-        Record a 60 s window of the best trained policy, the best controller and the
-        oracle on the suite's ``trace_sea_state`` (for :func:`write_report`).
+        Record a 60 s window of the best trained policy, the best controller, the
+        ceiling and the oracle on the suite's ``trace_sea_state`` (for
+        :func:`write_report`).
+    ceiling : str, optional
+        The name, among ``controllers``, of a non-causal reference (the clairvoyant
+        preview of :mod:`agents.preview`): every row then also reports the share of the
+        oracle-to-ceiling gap it closes (:meth:`BenchmarkResult.gap_closed`), and the
+        ceiling is never the "best controller".
 
     Returns
     -------
@@ -971,7 +1055,8 @@ def run(
     ------
     ValueError
         If ``suite`` is an unknown name, ``controllers`` is empty or uses a reference
-        name, or a controller's plant differs from the suite's.
+        name, ``ceiling`` is not one of them, or a controller's plant differs from the
+        suite's.
     TypeError
         If ``controllers`` is not a mapping, or a controller has no ``predict`` and is not
         a factory (or its factory returns no Predictor).
@@ -980,6 +1065,10 @@ def run(
 
     suite = _resolve_suite(suite)
     checked = _check_controllers(controllers)
+    if ceiling is not None and ceiling not in checked:
+        raise ValueError(
+            f"ceiling must be the name of one of the controllers {list(checked)}; got {ceiling!r}"
+        )
     own = {name: _own_env_config(name, c) for name, c in checked.items()}
     for name, cfg in own.items():
         if cfg is not None and not _same_plant(cfg, suite.env_config):
@@ -1051,6 +1140,7 @@ def run(
         rows=tuple(rows),
         references=references,
         controllers=meta,
+        ceiling=ceiling,
         wall_time=0.0,
         package_version=__version__,
     )
@@ -1064,7 +1154,7 @@ def run(
             default=None,
         )  # fmt: skip
         names = list(
-            dict.fromkeys(n for n in (best_policy, result.best_controller(), ORACLE) if n)
+            dict.fromkeys(n for n in (best_policy, result.best_controller(), ceiling, ORACLE) if n)
         )
         seed = suite.seeds[0]
         for name in names:
@@ -1146,7 +1236,7 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
     """The report's summary, written from the numbers."""
     lines: list[str] = []
     n = len(result.suite.seeds)
-    names = [c for c in result.controller_names if c not in REFERENCES]
+    names = [c for c in result.controller_names if c not in REFERENCES and c != result.ceiling]
     for sea in result.suite.sea_states:
         tuned = result.row(sea.name, TUNED_CONSTANT).summary()
         parts = [
@@ -1163,9 +1253,12 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
             margin = s["ratio_to_oracle"] - 1.0
             # a gain smaller than two standard errors of the seed mean is not a clear win
             clear = margin > 2.0 * s["ratio_std"] / math.sqrt(n) if n > 1 else margin > 0.0
+            gap = result.gap_closed(sea.name, name)
             text = (
                 f"{name} {_percent(margin)} (std {100 * s['ratio_std']:.2f} % over {n} seeds, "
-                f"above the oracle on {above} of {n})"
+                f"above the oracle on {above} of {n}"
+                + ("" if math.isnan(gap) else f"; {100 * gap:.0f} % of the gap to the ceiling")
+                + ")"
             )
             if margin > 0.0:
                 winners.append(text + ("" if clear else ", within the seed spread"))
@@ -1177,6 +1270,11 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
             parts.append("; no controller beat the oracle")
         if losers:
             parts.append("; below it: " + "; ".join(losers))
+        if result.ceiling is not None:
+            top = result.row(sea.name, result.ceiling).summary()
+            parts.append(
+                f"; the ceiling, {result.ceiling}, reaches {_percent(top['ratio_to_oracle'] - 1)}"
+            )
         lines.append("".join(parts) + ".")
     best = result.best_controller()
     if best is not None:
@@ -1195,12 +1293,52 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
     return lines
 
 
+def _ceiling_lines(result: BenchmarkResult) -> list[str]:
+    name = result.ceiling
+    return [
+        f"Ceiling: **{name}** is a non-causal reference that no device can run: it knows "
+        "the whole future wave and the plant's exact state, and at every control interval "
+        "applies the first resistance of the best plan it finds by looking ahead on copies "
+        "of the plant (see `docs/benchmark.md` for its settings and how its figure "
+        "converges). **gap closed** is the share of the gap between the oracle and this "
+        "ceiling that a row closes, `(r - 1) / (r_ceiling - 1)` with `r` the mean ratio to "
+        "the oracle: 0 at the oracle, 1 at the ceiling. The ceiling is not a proof of "
+        "optimality: a better plan may exist beyond its horizon, grid and sweeps.",
+        "",
+    ]
+
+
+def _yardstick_lines(result: BenchmarkResult, sea: BenchmarkSeaState) -> list[str]:
+    bounds = yardstick(result.suite, sea)
+    if bounds is None:
+        return []
+    lines = [
+        "",
+        "Linear frequency-domain yardstick of this buoy in this wave (from the shipped "
+        f"hydrodynamics): the best passive linear damper (c = {bounds.optimal_damping:.4g} "
+        f"N s/m) absorbs **{bounds.passive_damper / 1e3:.3f} kW**; complex-conjugate "
+        f"control, which needs a reactive PTO, {bounds.complex_conjugate / 1e3:.3f} kW. "
+        "Each controller's mechanical power (PTO work per second) beside them:",
+        "",
+        "| controller | P_mech [kW] | / passive damper bound [-] | / complex-conjugate bound [-] |",
+        "|---|---|---|---|",
+    ]
+    for name in result.controller_names:
+        p = result.row(sea.name, name).summary()["mean_mechanical_power_kw"] * 1e3
+        lines.append(
+            f"| {name} | {p / 1e3:.3f} | {p / bounds.passive_damper:.3f} | "
+            f"{p / bounds.complex_conjugate:.3f} |"
+        )
+    return lines
+
+
 def _markdown_table(result: BenchmarkResult, sea: str) -> list[str]:
-    headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in _COLUMNS]
+    columns = result._columns()
+    headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
     lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
     for name in result.controller_names:
-        s = result.row(sea, name).summary()
-        cells = [name] + [fmt.format(s[key]) for key, _, _, fmt in _COLUMNS]
+        s = result._figures(sea, name)
+        cells = [name] + [fmt.format(s[key]) for key, _, _, fmt in columns]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
@@ -1340,6 +1478,7 @@ def _markdown(
         "exceeds tuned-constant. With a drifting sea the oracle is tuned for the sea at the "
         "start of the episode.",
         "",
+        *(_ceiling_lines(result) if result.ceiling is not None else []),
         "## Summary",
         "",
         *_summary_lines(result),
@@ -1365,6 +1504,7 @@ def _markdown(
             f"R = {ref.tuned_resistance:.4g} Ω.",
             "",
             *_markdown_table(result, sea.name),
+            *_yardstick_lines(result, sea),
         ]
     lines += ["", "## Figures", "", f"![ratio to the oracle]({files['ratio_figure'].name})"]
     if "time_series_figure" in files:

@@ -19,7 +19,7 @@ from tqdm.auto import tqdm
 from .physics.circuit import ResistiveLoad, dc_load
 from .physics.config import WECConfig
 from .physics.constants import DEFAULT_RESISTANCE_RANGE
-from .physics.frequency_domain import heave_response, optimal_passive_damping
+from .physics.frequency_domain import regular_wave_bounds
 from .physics.simulator import simulate
 from .physics.waves import IrregularWave, RegularWave
 
@@ -130,13 +130,9 @@ def reproduce_seed_study(
 
     # frequency-domain bounds of this buoy in the regular wave
     m, k_h, a = buoy.moving_mass, buoy.hydrostatic_stiffness, wave.amplitude
-    c_opt = float(optimal_passive_damping(hydro, wave.omega, m, k_h)[0])
-    passive_bound = (
-        float(heave_response(hydro, wave.omega, m, k_h, c_opt).absorbed_power[0]) * a**2
-    )
-    x = complex(hydro.excitation_at(wave.omega))
-    b = float(hydro.radiation_damping_at(wave.omega))
-    absolute_bound = abs(x * a) ** 2 / (8 * b)
+    bounds = regular_wave_bounds(hydro, wave.omega, a, m, k_h)
+    c_opt, passive_bound = bounds.optimal_damping, bounds.passive_damper
+    absolute_bound = bounds.complex_conjugate
     natural = float(np.sqrt(k_h / (m + hydro.added_mass_at(2.0))))
     amplitude_for_seed = a * np.sqrt(6.1e3 / passive_bound)
     ratio_double = np.array([r.load_power_double_amplitude / r.seed_power for r in rows])

@@ -18,7 +18,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from .hydro import HydroData
 
-__all__ = ["HeaveResponse", "heave_response", "optimal_passive_damping"]
+__all__ = [
+    "HeaveResponse",
+    "RegularWaveBounds",
+    "heave_response",
+    "optimal_passive_damping",
+    "regular_wave_bounds",
+]
 
 
 @dataclass(frozen=True)
@@ -104,3 +110,52 @@ def optimal_passive_damping(
     """
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     return np.abs(_intrinsic_impedance(hydro, w, mass, stiffness))
+
+
+@dataclass(frozen=True)
+class RegularWaveBounds:
+    """Linear frequency-domain bounds of the mean absorbed power in one regular wave.
+
+    Parameters
+    ----------
+    optimal_damping : float
+        The best passive linear damper ``c_opt`` [N s/m].
+    passive_damper : float
+        Mean power absorbed by ``c_opt`` [W]: the most a constant linear damper absorbs.
+    complex_conjugate : float
+        ``|X a|^2 / (8 B)`` [W]: the most any PTO absorbs, reactive ones included
+        (complex-conjugate control), without stroke limits.
+    """
+
+    optimal_damping: float
+    passive_damper: float
+    complex_conjugate: float
+
+
+def regular_wave_bounds(
+    hydro: HydroData, omega: float, amplitude: float, mass: float, stiffness: float
+) -> RegularWaveBounds:
+    """The passive-damper and complex-conjugate power bounds of a buoy in a regular wave.
+
+    Parameters
+    ----------
+    hydro : HydroData
+        BEM coefficients.
+    omega : float
+        Wave angular frequency [rad/s].
+    amplitude : float
+        Wave amplitude [m].
+    mass : float
+        Moving mass [kg].
+    stiffness : float
+        Restoring stiffness [N/m].
+    """
+    c_opt = float(optimal_passive_damping(hydro, omega, mass, stiffness)[0])
+    passive = float(heave_response(hydro, omega, mass, stiffness, c_opt).absorbed_power[0])
+    x = complex(np.asarray(hydro.excitation_at(np.atleast_1d(float(omega))))[0])
+    b = float(np.asarray(hydro.radiation_damping_at(np.atleast_1d(float(omega))))[0])
+    return RegularWaveBounds(
+        optimal_damping=c_opt,
+        passive_damper=passive * amplitude**2,
+        complex_conjugate=abs(x * amplitude) ** 2 / (8.0 * b),
+    )
