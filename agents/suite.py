@@ -2,16 +2,18 @@
 
 :func:`default_controllers` returns the baselines as factories
 ``callable(env_config) -> Predictor``, so that :func:`wec_gym.benchmark.run` builds each
-one for the env config of the sea state it scores, plus any trained policies. The
-golden-section oracle and the constant tuned on the evaluation episodes are not here:
-``run`` adds them itself.
+one for the env config of the sea state it scores, plus any trained policies and, when
+asked, the clairvoyant preview reference (:data:`PREVIEW`, to be passed to ``run`` as its
+``ceiling``). The golden-section oracle and the constant tuned on the evaluation
+episodes are not here: ``run`` adds them itself.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -27,9 +29,13 @@ from .baselines import (
     SwitchingLoadAgent,
     tune_switching_agent,
 )
+from .preview import PreviewAgent
 
 __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
+    "PREVIEW",
+    "PREVIEW_SETTINGS",
+    "QUICK_PREVIEW_SETTINGS",
     "SWITCHING_TUNING_SEEDS",
     "SwitchingFactory",
     "default_controllers",
@@ -44,6 +50,22 @@ SWITCHING_TUNING_DURATION = 300.0
 #: ``tune_switching_agent`` on the seed study's irregular sea (PM, Hs 0.8 m, Tp 7.85 s),
 #: seeds 0-1, 300 s episodes, rounded.
 FIXED_SWITCHING_RESISTANCES = (2.3, 5.1)
+
+
+#: Name of the clairvoyant preview reference among the controllers.
+PREVIEW = "preview"
+#: Look-ahead of the preview reference in the full suite: within 0.1 % of the longest
+#: horizon, grid and refinement tried on the seed study's irregular sea
+#: (``benchmarks/preview_convergence.py``, ``docs/preview_convergence.md``).
+PREVIEW_SETTINGS: dict[str, Any] = {
+    "horizon": 3.0,
+    "candidates": 8,
+    "sweeps": 1,
+    "lookahead_dt": 5e-3,
+}
+#: A cheaper look-ahead for the quick suite (2 s: about 10 % less gain than converged
+#: on the seed study's irregular sea).
+QUICK_PREVIEW_SETTINGS: dict[str, Any] = dict(PREVIEW_SETTINGS, horizon=2.0)
 
 
 def _key(env_config: EnvConfig) -> str:
@@ -93,6 +115,7 @@ def default_controllers(
     *,
     switching: str | tuple[float, float] = "tuned",
     table: OptimalResistanceTable | None = None,
+    preview: Mapping[str, Any] | None = None,
 ) -> dict[str, Predictor | Callable[[EnvConfig], Predictor]]:
     """The benchmark's baselines and the given trained policies, by name.
 
@@ -121,6 +144,10 @@ def default_controllers(
         the given pair.
     table : OptimalResistanceTable, optional
         The sweep table of the table agents; default the shipped one.
+    preview : mapping, optional
+        Settings of the clairvoyant :class:`~agents.preview.PreviewAgent` (e.g.
+        :data:`PREVIEW_SETTINGS`), added as :data:`PREVIEW`: a non-causal reference, to
+        be named the ``ceiling`` of :func:`wec_gym.benchmark.run`. Default: none.
 
     Returns
     -------
@@ -167,6 +194,14 @@ def default_controllers(
         "estimated-sea-state": estimated_sea_state,
         "switching": switching_factory,
     }
+    if preview is not None:
+        if not isinstance(preview, Mapping):
+            raise TypeError(
+                f"preview must be a mapping of PreviewAgent settings or None; got "
+                f"{type(preview).__name__}"
+            )
+        PreviewAgent(**preview)  # checks the settings now
+        controllers[PREVIEW] = functools.partial(PreviewAgent, **preview)
     if isinstance(policies, (str, Path)):
         policies = [policies]
     for i, policy in enumerate(policies):

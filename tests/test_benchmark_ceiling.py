@@ -123,3 +123,17 @@ def test_passive_damper_bound_is_the_best_constant_damper_of_the_linear_model() 
     assert bounds.complex_conjugate > bounds.passive_damper
     assert yardstick(SUITE, SUITE.sea_state("regular")) == bounds
     assert yardstick(SUITE, SUITE.sea_state("irregular")) is None
+
+
+def test_the_suite_adds_the_preview_only_when_asked() -> None:
+    from agents.suite import PREVIEW, PREVIEW_SETTINGS, default_controllers
+
+    assert PREVIEW not in default_controllers(switching="fixed")
+    controllers = default_controllers(switching="fixed", preview=PREVIEW_SETTINGS)
+    agent = controllers[PREVIEW](SUITE.env_config_for(SUITE.sea_states[0]))
+    assert isinstance(agent, PreviewAgent)
+    assert agent.settings["horizon"] == PREVIEW_SETTINGS["horizon"]
+    with pytest.raises(TypeError, match="preview must be a mapping"):
+        default_controllers(switching="fixed", preview=3.0)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="horizon"):
+        default_controllers(switching="fixed", preview={"horizon": -1.0})

@@ -54,6 +54,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="tune the switching heuristic per sea state, or use fixed resistances "
         "(default: fixed for --quick, tuned for --full)",
     )  # fmt: skip
+    parser.add_argument(
+        "--no-ceiling", action="store_true",
+        help="leave out the clairvoyant preview reference and the gap-closed column",
+    )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bars")
 
 
@@ -82,7 +86,12 @@ def _retrain(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
 def run(args: argparse.Namespace) -> int:
     """Run ``wec-gym benchmark``; returns the exit status."""
     from agents.policies import load_policy
-    from agents.suite import default_controllers
+    from agents.suite import (
+        PREVIEW,
+        PREVIEW_SETTINGS,
+        QUICK_PREVIEW_SETTINGS,
+        default_controllers,
+    )
     from wec_gym.benchmark import run as run_suite
     from wec_gym.benchmark import write_report
 
@@ -101,8 +110,12 @@ def run(args: argparse.Namespace) -> int:
         policy_dirs = _retrain(policy_dirs, Path("runs") / "benchmark", not args.no_progress)
     policies = [load_policy(path, name=path.name) for path in policy_dirs]
     switching = args.switching or ("tuned" if full else "fixed")
-    controllers = default_controllers(policies, switching=switching)
-    result = run_suite(controllers, "full" if full else "quick", progress=not args.no_progress)
+    preview = None if args.no_ceiling else (PREVIEW_SETTINGS if full else QUICK_PREVIEW_SETTINGS)
+    controllers = default_controllers(policies, switching=switching, preview=preview)
+    result = run_suite(
+        controllers, "full" if full else "quick", progress=not args.no_progress,
+        ceiling=None if preview is None else PREVIEW,
+    )  # fmt: skip
     print(result.table())
     if output is not None:
         reading_file = output / "benchmark_reading.md"

@@ -1299,8 +1299,9 @@ def _ceiling_lines(result: BenchmarkResult) -> list[str]:
         f"Ceiling: **{name}** is a non-causal reference that no device can run: it knows "
         "the whole future wave and the plant's exact state, and at every control interval "
         "applies the first resistance of the best plan it finds by looking ahead on copies "
-        "of the plant (see `docs/benchmark.md` for its settings and how its figure "
-        "converges). **gap closed** is the share of the gap between the oracle and this "
+        "of the plant (`agents.preview`; `docs/preview_convergence.md` shows how its "
+        "figure converges in horizon, candidate grid, sweeps and look-ahead step). "
+        "**gap closed** is the share of the gap between the oracle and this "
         "ceiling that a row closes, `(r - 1) / (r_ceiling - 1)` with `r` the mean ratio to "
         "the oracle: 0 at the oracle, 1 at the ceiling. The ceiling is not a proof of "
         "optimality: a better plan may exist beyond its horizon, grid and sweeps.",
