@@ -25,7 +25,7 @@ import json
 import math
 import subprocess
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -54,6 +54,8 @@ ALGORITHMS = ("ppo", "sac", "recurrentppo")
 #: Wave seeds of the evaluations during training: held out from training (whose waves
 #: come from the training envs' own random streams) and from the benchmark's seeds.
 DEFAULT_EVAL_SEEDS = (900, 901, 902)
+#: ``on_evaluation(row, checkpoint_dir)`` of :func:`train`.
+EvaluationHook = Callable[[dict[str, float], Path], None]
 #: rl-baselines3-zoo keys that are not arguments of the algorithm.
 _ZOO_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "frame_stack", "env_wrapper")
 
@@ -146,6 +148,7 @@ def _make_callback(
     eval_freq: int,
     checkpoint_freq: int,
     curve: list[dict[str, float]],
+    on_evaluation: EvaluationHook | None = None,
 ) -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -164,6 +167,10 @@ def _make_callback(
             if n - self.last_eval >= eval_freq:
                 self.last_eval = n
                 _evaluate_and_keep(algo, self.model, run_dir, env_config, eval_seeds, curve, self)
+                if on_evaluation is not None:
+                    self.last_checkpoint = n
+                    save_checkpoint(self.model, run_dir, curve)
+                    on_evaluation(curve[-1], run_dir / "checkpoints")
             if n - self.last_checkpoint >= checkpoint_freq:
                 self.last_checkpoint = n
                 save_checkpoint(self.model, run_dir, curve)
@@ -274,6 +281,7 @@ def train(
     resume: bool = False,
     progress: bool = True,
     command: str | None = None,
+    on_evaluation: EvaluationHook | None = None,
 ) -> Path:
     """Train a load controller and write its run directory (see the module docstring).
 
@@ -305,6 +313,11 @@ def train(
         Show a progress bar.
     command : str, optional
         The command line that started the run, recorded in ``config.json``.
+    on_evaluation : callable, optional
+        ``on_evaluation(row, checkpoint_dir)``, called after each held-out evaluation
+        with its learning-curve row (``timesteps``, ``mean_load_power`` [W], ...) once the
+        checkpoint of that moment is written to ``checkpoint_dir``; Ray Tune trials
+        report and checkpoint through it (:mod:`training.distributed`).
 
     Returns
     -------
@@ -395,7 +408,7 @@ def train(
             venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
         model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
     callback = _make_callback(
-        algo, run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve
+        algo, run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve, on_evaluation
     )
     remaining = budget - int(model.num_timesteps)
     try:
@@ -407,9 +420,12 @@ def train(
     except KeyboardInterrupt:
         save_checkpoint(model, run_dir, curve)
         raise
-    if not curve or curve[-1]["timesteps"] < model.num_timesteps:
+    final_evaluation = not curve or curve[-1]["timesteps"] < model.num_timesteps
+    if final_evaluation:
         _evaluate_and_keep(algo, model, run_dir, env_config, eval_seeds, curve, callback)
     save_checkpoint(model, run_dir, curve)
+    if final_evaluation and on_evaluation is not None:
+        on_evaluation(curve[-1], checkpoint)
     model.save(run_dir / "model.zip")
     if normalize:
         model.get_env().save(str(run_dir / "vecnormalize.pkl"))

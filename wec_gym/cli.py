@@ -4,8 +4,10 @@
 power summary and writes the time series (netCDF or CSV) and a plot; ``optimize`` and
 ``sweep`` search the best constant load; ``reproduce`` writes the seed-study page;
 ``bem`` computes the hydrodynamic dataset of a cylinder with Capytaine (the ``bem``
-extra, imported only when the command runs); ``train`` trains an SB3 load controller
-and ``benchmark`` scores controllers against the golden-section optimum.
+extra, imported only when the command runs); ``train`` trains an SB3 load controller,
+``tune`` searches its hyperparameters with Ray Tune and ``benchmark`` scores controllers
+against the golden-section optimum. ``--ray ADDRESS`` sends the sea states of ``sweep``
+and the runs of ``train`` to a Ray cluster (the ``distributed`` extra, imported only then).
 """
 
 from __future__ import annotations
@@ -185,6 +187,12 @@ def build_parser() -> argparse.ArgumentParser:
     swp.add_argument(
         "--plot", type=Path, default=None, help="heat-map PNG (default: beside the output)"
     )
+    swp.add_argument(
+        "--ray", default=None, metavar="ADDRESS",
+        help="run each sea state as a Ray task: 'local' (Ray in this process), 'auto' (the "
+        "cluster running here) or HOST:PORT of a head node; --workers then caps the tasks "
+        "in flight (needs the distributed extra)",
+    )  # fmt: skip
     swp.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
     rep = sub.add_parser(
@@ -200,11 +208,19 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bem_parser(sub)
     from training.benchmark_cli import add_arguments as add_benchmark_arguments
     from training.cli import add_arguments as add_train_arguments
+    from training.cli import add_tune_arguments
 
     add_train_arguments(
         sub.add_parser(
             "train",
             help="train a PPO, SAC or recurrent PPO load controller into a run directory",
+            formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        )
+    )
+    add_tune_arguments(
+        sub.add_parser(
+            "tune",
+            help="search hyperparameters with Ray Tune (Optuna, ASHA); writes the best as YAML",
             formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         )
     )
@@ -454,6 +470,11 @@ def _sweep(args: argparse.Namespace) -> int:
     _distinct("--hs", args.hs)
     _distinct("--tp", args.tp)
     _distinct("--seeds", args.seeds)
+    if args.ray is not None:
+        from .distributed import check_address, require_ray
+
+        check_address(args.ray)
+        require_ray()
     _check_writable("--output", args.output, [".nc"])
     _check_writable("--output", Path(f"{args.output}.jsonl"), [".jsonl"])
     plot = args.plot or args.output.with_suffix(".png")
@@ -473,7 +494,9 @@ def _sweep(args: argparse.Namespace) -> int:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     ds = sweep_sea_states(config, args.hs, args.tp, args.spectrum, args.seeds, args.duration,
                           tol=args.tol, output=args.output, workers=args.workers,
-                          progress=not args.no_progress)  # fmt: skip
+                          progress=not args.no_progress,
+                          backend="pool" if args.ray is None else "ray",
+                          ray_address=args.ray)  # fmt: skip
     plot.parent.mkdir(parents=True, exist_ok=True)
     plot_sweep(ds, plot)
     print(
@@ -631,6 +654,13 @@ def _train(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def _tune(args: argparse.Namespace) -> int:
+    """``wec-gym tune``: a hyperparameter search with Ray Tune (see :mod:`training.tune`)."""
+    from training.cli import run_tune
+
+    return run_tune(args)
+
+
 def _benchmark(args: argparse.Namespace) -> int:
     """``wec-gym benchmark``: every controller on the same held-out waves."""
     from training.benchmark_cli import run
@@ -652,10 +682,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         "bem": _bem,
         "reproduce": _reproduce,
         "train": _train,
+        "tune": _tune,
         "benchmark": _benchmark,
     }
+    from .distributed import RayNotInstalledError
+
     try:
         return commands[args.command](args)
+    except RayNotInstalledError as error:
+        print(f"wec-gym: error: {error}", file=sys.stderr)
+        return 2
     except ValueError as error:
         print(f"wec-gym: error: {error}", file=sys.stderr)
         return 2

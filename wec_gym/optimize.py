@@ -830,6 +830,46 @@ def _run_sweep_jobs(
         raise job_error
 
 
+#: Where the sea states of a sweep run: a local process pool, or Ray tasks.
+SWEEP_BACKENDS = ("pool", "ray")
+
+
+def _check_backend(backend: object, ray_address: object) -> None:
+    if backend not in SWEEP_BACKENDS:
+        raise ValueError(f"backend must be one of {SWEEP_BACKENDS}; got {backend!r}")
+    if backend == "ray":
+        from .distributed import require_ray
+
+        require_ray()  # before anything is written
+    if ray_address is not None:
+        if backend != "ray":
+            raise ValueError(
+                f"ray_address applies to backend 'ray' only; got ray_address = "
+                f"{ray_address!r} with backend {backend!r}"
+            )
+        from .distributed import check_address
+
+        check_address(ray_address)
+
+
+def _run_sweep_jobs_on_ray(
+    jobs: list[tuple],
+    workers: int | None,
+    ray_address: str | None,
+    on_row: Callable[[dict[str, Any]], None],
+) -> None:
+    """:func:`_run_sweep_jobs` with each job a Ray task, connecting to Ray if need be."""
+    from .distributed import init_ray, require_ray, run_sweep_jobs
+
+    ray = require_ray()
+    connected = init_ray(ray_address or "auto")
+    try:
+        run_sweep_jobs(jobs, on_row, _sweep_one, max_in_flight=workers)
+    finally:
+        if connected:
+            ray.shutdown()
+
+
 def sweep_sea_states(
     config: WECConfig,
     Hs: Sequence[float] = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0),
@@ -843,6 +883,8 @@ def sweep_sea_states(
     workers: int | None = None,
     progress: bool = True,
     dt: float = 1e-3,
+    backend: str = "pool",
+    ray_address: str | None = None,
 ) -> xr.Dataset:
     """Optimal constant resistance over a grid of sea states, in parallel, resumable.
 
@@ -861,6 +903,11 @@ def sweep_sea_states(
 
     Workers exit when the sweeping process dies, and Ctrl-C stops them, leaves the
     journal holding whole lines only and raises :class:`KeyboardInterrupt`.
+
+    With ``backend="ray"`` each sea state is a Ray task on a cluster
+    (:func:`wec_gym.distributed.run_sweep_jobs`; a task whose worker dies is run again);
+    the rows come back to this process and go through the same journal, so that the
+    dataset equals the local pool's and a killed sweep resumes the same way.
 
     Parameters
     ----------
@@ -890,6 +937,14 @@ def sweep_sea_states(
         Show a progress bar.
     dt : float
         Time step of the simulations, 1e-5 to 0.1 [s].
+    backend : {"pool", "ray"}
+        ``"pool"``: worker processes on this machine; ``"ray"``: Ray tasks (needs the
+        ``distributed`` extra), at most ``workers`` at a time if given.
+    ray_address : str, optional
+        With ``backend="ray"``: the cluster to connect to when this process is not
+        connected to Ray yet (``"local"``, ``"auto"``, ``"HOST:PORT"``, see
+        :func:`wec_gym.distributed.init_ray`); default ``"auto"``. A connection this call
+        makes is closed when it returns.
 
     Returns
     -------
@@ -930,6 +985,7 @@ def sweep_sea_states(
         raise TypeError(f"dt must be a time step in [1e-5, 0.1] s; got {dt!r}")
     require_time_step("dt", dt)
     _check_workers(workers)
+    _check_backend(backend, ray_address)
     done: dict[tuple[float, float], dict[str, Any]] = {}
     journal: _SweepJournal | None = None
     if output is not None:
@@ -960,7 +1016,9 @@ def sweep_sea_states(
                 journal.append(row)
             bar.update()
 
-        if jobs:
+        if jobs and backend == "ray":
+            _run_sweep_jobs_on_ray(jobs, workers, ray_address, record)
+        elif jobs:
             n_workers = min(int(workers or os.cpu_count() or 1), len(jobs))
             _run_sweep_jobs(jobs, n_workers, record)
     data = {
