@@ -1,0 +1,885 @@
+"""Wave-by-wave resistor law: the load resistance follows the buoy's phase in its oscillation.
+
+The law reads the newest heave position ``z`` [m] and velocity ``v`` [m/s] of each
+observation, takes the buoy's phase angle in its oscillation at the sea's peak
+frequency ``omega_p`` [rad/s],
+
+.. math::
+
+    \\theta = \\operatorname{atan2}(-v / \\omega_p,\\, z),
+
+(for ``z = A cos(omega_p t)`` this is ``theta = omega_p t``) and sets
+
+.. math::
+
+    R = R_0 \\exp\\bigl(k \\sin(2 \\theta + \\varphi)\\bigr),
+
+held inside the env's resistance range (the controller saturates; its parameters are
+never clipped). The double angle makes the law the same on the up- and the down-stroke,
+as the generator and the diode bridge are. With ``k >= 0`` the resistance is lowest (the
+electrical damping strongest) where ``2 theta + phi = -pi / 2``: for ``phi = pi`` in the
+middle of each quarter-cycle in which the buoy speeds up (``sin 2 theta`` has the sign
+of velocity times acceleration, so this is a smooth
+:class:`~agents.baselines.SwitchingLoadAgent`), for ``phi = -pi / 2`` at the turning
+points (a soft form of latching). Tuned, ``phi`` lies between the two, and also makes
+up for the control interval's delay.
+
+:func:`tune_wave_by_wave_agent` tunes ``(R0, k, phi)`` for one env config by
+Nelder-Mead on the mean load power of full episodes, :class:`WaveByWaveFactory` does it
+once per env config for the benchmark, :func:`tune_wave_by_wave_table` tunes a grid of
+sea states into a netCDF table (:class:`WaveByWaveTable`, shipped as
+``wec_gym/data/wave_by_wave_pierson-moskowitz.nc``), and :class:`WaveByWaveTableAgent`,
+told the sea state, acts on the table for any sea state. ``wec-gym wave-by-wave-table
+--output table.nc`` writes a table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shlex
+import sys
+import time
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+from scipy.interpolate import RegularGridInterpolator
+from scipy.optimize import minimize
+from tqdm.auto import tqdm
+
+from wec_gym.envs import OBSERVABLES, EnvConfig, RegularSea, SeaState, SeaStateDistribution
+from wec_gym.evaluation import evaluate
+from wec_gym.optimize import _output_paths, _write_netcdf, golden_section_maximum
+from wec_gym.physics.checks import require_seeds
+
+from .base import BatchPredictor, checked_action
+from .baselines import _env_config, _observed_index
+
+__all__ = [
+    "DEFAULT_WAVE_BY_WAVE_TABLE",
+    "MAX_PHASE_GAIN",
+    "WAVE_BY_WAVE_TUNING_DURATION",
+    "WAVE_BY_WAVE_TUNING_SEEDS",
+    "WaveByWaveAgent",
+    "WaveByWaveFactory",
+    "WaveByWaveTable",
+    "WaveByWaveTableAgent",
+    "main",
+    "peak_frequency_of",
+    "tune_wave_by_wave_agent",
+    "tune_wave_by_wave_table",
+]
+
+#: File name of the shipped table of tuned laws (in ``wec_gym/data``).
+DEFAULT_WAVE_BY_WAVE_TABLE = "wave_by_wave_pierson-moskowitz.nc"
+#: Wave seeds the law is tuned on by default (training seeds, never evaluated).
+WAVE_BY_WAVE_TUNING_SEEDS = (0, 1)
+#: Longest episode of the factory's tuning [s]: longer episodes are tuned on their first
+#: 300 s.
+WAVE_BY_WAVE_TUNING_DURATION = 300.0
+#: Largest allowed ``k`` [-]: ``exp(10)`` spans far more than any resistance range.
+MAX_PHASE_GAIN = 10.0
+#: Observations of the env configs that the table generator tunes in.
+TABLE_OBSERVATIONS = ("position", "velocity")
+
+_TABLE_VARIABLES = {
+    "R0": ("ohm", "resistance at the law's mean phase term, R0"),
+    "k": ("1", "phase gain k of R = R0 exp(k sin(2 theta + phi))"),
+    "phi": ("rad", "phase offset phi of R = R0 exp(k sin(2 theta + phi))"),
+    "P_law": ("W", "mean load power of the tuned law on the tuning episodes"),
+    "R_constant": ("ohm", "best constant resistance on the tuning episodes"),
+    "P_constant": ("W", "mean load power of R_constant on the tuning episodes"),
+    "n_episodes": ("1", "episodes run by the tuning (evaluations times seeds)"),
+}
+_JOURNAL_KIND = "wec-gym wave-by-wave table"
+#: What ``wec-gym wave-by-wave-table`` does, for its help.
+TABLE_COMMAND_DESCRIPTION = (
+    "Tune the wave-by-wave resistor law R = R0 exp(k sin(2 theta + phi)) over a grid of sea "
+    "states into a netCDF table (resumable through <output>.jsonl)."
+)
+_JOURNAL_FORMAT = 1
+
+
+# ---------------------------------------------------------------------------- checks
+def _real(name: str, value: Any, low: float, high: float, unit: str) -> float:
+    """``value`` as a float in ``[low, high]``, else a ValueError naming the parameter."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not (math.isfinite(v) and low <= v <= high):
+        raise ValueError(
+            f"{name} must be a real number in [{low:g}, {high:g}] {unit}; got {value!r}"
+        )
+    return v
+
+
+def _frequency(name: str, value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"{name} must be a finite angular frequency > 0 rad/s; got {value!r}")
+    return v
+
+
+def _count(name: str, value: Any, low: int) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    if value < low:
+        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    return int(value)
+
+
+def peak_frequency_of(env_config: EnvConfig) -> float:
+    """The peak angular frequency [rad/s] of an env config's sea: ``2 pi / Tp``.
+
+    For a :class:`~wec_gym.envs.RegularSea` it is the wave's ``omega``.
+
+    Parameters
+    ----------
+    env_config : EnvConfig
+        The env whose ``sea_state`` is read.
+
+    Returns
+    -------
+    float
+        ``omega_p`` [rad/s].
+
+    Raises
+    ------
+    ValueError
+        For a :class:`~wec_gym.envs.SeaStateDistribution` (no single peak frequency).
+    """
+    sea = env_config.sea_state
+    if isinstance(sea, RegularSea):
+        return float(sea.omega)
+    if isinstance(sea, SeaStateDistribution):
+        raise ValueError(
+            "env_config.sea_state is a SeaStateDistribution, which has no single peak "
+            "frequency; pass peak_frequency [rad/s], or use WaveByWaveTableAgent, which "
+            "reads each episode's sea state"
+        )
+    return 2.0 * math.pi / float(sea.Tp)
+
+
+def _normalised(k: float, phi: float) -> tuple[float, float]:
+    """``(k, phi)`` with ``k >= 0`` and ``phi`` in ``(-pi, pi]`` (the same law)."""
+    if k < 0.0:
+        k, phi = -k, phi + math.pi
+    phi = math.remainder(phi, 2.0 * math.pi)
+    return k, (math.pi if phi == -math.pi else phi)
+
+
+# ---------------------------------------------------------------------------- the law
+class _PhaseLaw:
+    """Where a controller reads ``z`` and ``v``, and the law that maps them to an action."""
+
+    def __init__(self, env_config: EnvConfig, owner: str) -> None:
+        self.position_index = _observed_index(env_config, "position", owner)
+        self.velocity_index = _observed_index(env_config, "velocity", owner)
+        self.position_scale = OBSERVABLES["position"].scale
+        self.velocity_scale = OBSERVABLES["velocity"].scale
+        self.resistance_range = env_config.resistance_range
+
+    def phase(self, observation: NDArray[np.float64], omega: float) -> float:
+        z = float(observation[self.position_index]) * self.position_scale
+        v = float(observation[self.velocity_index]) * self.velocity_scale
+        return math.atan2(-v / omega, z)
+
+    def resistance(
+        self, observation: NDArray[np.float64], omega: float, r0: float, k: float, phi: float
+    ) -> float:
+        theta = self.phase(observation, omega)
+        r_min, r_max = self.resistance_range
+        return min(max(r0 * math.exp(k * math.sin(2.0 * theta + phi)), r_min), r_max)
+
+
+class WaveByWaveAgent(BatchPredictor[None]):
+    """Resistance by the buoy's phase: ``R = R0 exp(k sin(2 theta + phi))``.
+
+    ``theta = atan2(-v / omega_p, z)`` from the newest heave position ``z`` and velocity
+    ``v`` of the observation (read by name, wherever the layout puts them); the
+    resistance is held inside the env's range. No memory: every decision uses the
+    current observation only. See the module's description for the law's meaning.
+
+    Parameters
+    ----------
+    R0 : float
+        Resistance where ``sin(2 theta + phi) = 0``, inside the env's resistance range
+        [ohm].
+    k : float
+        Phase gain, in ``[-MAX_PHASE_GAIN, MAX_PHASE_GAIN]`` (a negative ``k`` is the
+        law with ``-k`` and ``phi + pi``) [-].
+    phi : float
+        Phase offset, in ``[-2 pi, 2 pi]`` [rad].
+    env_config : EnvConfig, optional
+        The env; it must observe ``"position"`` and ``"velocity"``. Default
+        ``EnvConfig()`` (which observes no position: pass one that does).
+    peak_frequency : float, optional
+        ``omega_p`` [rad/s]; default ``2 pi / Tp`` of ``env_config.sea_state`` (the
+        ``omega`` of a regular sea; required for a sea-state distribution).
+    """
+
+    def __init__(
+        self,
+        R0: float,
+        k: float = 0.0,
+        phi: float = 0.0,
+        env_config: EnvConfig | None = None,
+        peak_frequency: float | None = None,
+    ) -> None:
+        self.env_config = cfg = _env_config(env_config, "WaveByWaveAgent")
+        self._law = _PhaseLaw(cfg, "WaveByWaveAgent")
+        checked_action("R0", R0, cfg.resistance_range)
+        self.R0 = float(R0)
+        self.k = _real("k", k, -MAX_PHASE_GAIN, MAX_PHASE_GAIN, "[-]")
+        self.phi = _real("phi", phi, -2.0 * math.pi, 2.0 * math.pi, "rad")
+        self.peak_frequency = (
+            peak_frequency_of(cfg)
+            if peak_frequency is None
+            else _frequency("peak_frequency", peak_frequency)
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"WaveByWaveAgent(R0={self.R0:.4g}, k={self.k:.4g}, phi={self.phi:.4g}, "
+            f"peak_frequency={self.peak_frequency:.4g})"
+        )
+
+    def initial_memory(self) -> None:
+        """No memory."""
+        return None
+
+    def resistance(self, observation: NDArray[np.float64]) -> float:
+        """The law's resistance for one observation [ohm]."""
+        return self._law.resistance(observation, self.peak_frequency, self.R0, self.k, self.phi)
+
+    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
+        """The action of the law's resistance."""
+        return checked_action(
+            "resistance", self.resistance(observation), self._law.resistance_range
+        ), None
+
+
+# ---------------------------------------------------------------------------- tuning
+def tune_wave_by_wave_agent(
+    env_config: EnvConfig,
+    seeds: Sequence[int] = WAVE_BY_WAVE_TUNING_SEEDS,
+    *,
+    max_evaluations: int = 100,
+    tol: float = 0.02,
+    initial_resistance: float | None = None,
+    peak_frequency: float | None = None,
+) -> tuple[WaveByWaveAgent, list[tuple[float, float, float, float]]]:
+    """Tune ``(R0, k, phi)`` of :class:`WaveByWaveAgent` on the mean load power.
+
+    The objective is the mean load power of full episodes of ``env_config`` on
+    ``seeds``, from :func:`wec_gym.evaluation.evaluate`; every trial meets the same
+    waves (common random numbers). The search:
+
+    1. The best constant resistance ``R_c`` (the law with ``k = 0``): golden-section
+       search on ``log R`` over the env's resistance range (seven-point coarse pass,
+       relative tolerance ``tol``), unless ``initial_resistance`` is given.
+    2. Nelder-Mead (:func:`scipy.optimize.minimize`) from ``(log R_c, 0, 0)`` on the
+       Cartesian coordinates ``(log R0, k cos phi, k sin phi)``, where the law is smooth
+       and has no wrap-around, with a first simplex of steps ``(0.3, 0.4, 0.4)``;
+       it stops when the simplex spans less than 0.02 in every coordinate and 0.1 % of
+       the constant's power, or after ``max_evaluations`` law evaluations. ``R0`` is
+       held inside the resistance range and ``k`` at most :data:`MAX_PHASE_GAIN`.
+
+    The result is the best law evaluated (never worse than ``R_c`` on these episodes).
+    Tune on training seeds (0-99), never on the evaluation seeds.
+
+    Parameters
+    ----------
+    env_config : EnvConfig
+        The env; it must observe ``"position"`` and ``"velocity"``.
+    seeds : sequence of int
+        Wave seeds of the tuning episodes [-].
+    max_evaluations : int
+        Most law evaluations of the Nelder-Mead stage, at least 4 [-].
+    tol : float
+        Relative tolerance of the constant's search, in (0, 1) [-].
+    initial_resistance : float, optional
+        Start ``R_c`` [ohm] instead of the constant's search.
+    peak_frequency : float, optional
+        ``omega_p`` [rad/s]; default that of ``env_config.sea_state``.
+
+    Returns
+    -------
+    agent : WaveByWaveAgent
+        The tuned law, with ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
+    history : list of (R0 [ohm], k [-], phi [rad], mean load power [W])
+        Every evaluation in order: first those of the constant's search (``k = 0``),
+        then the Nelder-Mead trials.
+    """
+    cfg = _env_config(env_config, "tune_wave_by_wave_agent")
+    _PhaseLaw(cfg, "tune_wave_by_wave_agent")
+    seeds = require_seeds("seeds", seeds)
+    max_evaluations = _count("max_evaluations", max_evaluations, 4)
+    tol = _real("tol", tol, 1e-6, 0.5, "[-]")
+    omega = (
+        peak_frequency_of(cfg)
+        if peak_frequency is None
+        else _frequency("peak_frequency", peak_frequency)
+    )
+    r_min, r_max = cfg.resistance_range
+    lo, hi = math.log(r_min), math.log(r_max)
+    history: list[tuple[float, float, float, float]] = []
+
+    def law_power(log_r0: float, b: float, a: float) -> float:
+        r0 = math.exp(min(max(log_r0, lo), hi))
+        k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
+        k = min(k, MAX_PHASE_GAIN)
+        agent = WaveByWaveAgent(r0, k, phi, cfg, peak_frequency=omega)
+        power = float(np.mean(evaluate(agent, cfg, seeds).mean_load_power))
+        history.append((r0, k, phi, power))
+        return power
+
+    if initial_resistance is None:
+        start = golden_section_maximum(
+            lambda x: law_power(x, 0.0, 0.0), lo, hi, math.log1p(tol), n_grid=7
+        )
+        x0, p0 = start.x, start.value
+    else:
+        checked_action("initial_resistance", initial_resistance, cfg.resistance_range)
+        x0 = math.log(float(initial_resistance))
+        p0 = law_power(x0, 0.0, 0.0)
+    point = np.array([x0, 0.0, 0.0])
+    simplex = np.vstack([point, point + np.diag([0.3, 0.4, 0.4])])
+    minimize(
+        lambda x: -law_power(*(float(v) for v in x)),
+        point,
+        method="Nelder-Mead",
+        options={
+            "initial_simplex": simplex,
+            "xatol": 0.02,
+            "fatol": 1e-3 * max(abs(p0), 1.0),
+            "maxfev": max_evaluations,
+        },
+    )
+    r0, k, phi, _ = max(history, key=lambda h: h[3])
+    return WaveByWaveAgent(r0, k, phi, cfg, peak_frequency=omega), history
+
+
+def _tuning_key(env_config: EnvConfig) -> str:
+    """A key of the env config for the tuning cache (its plain data, else its repr)."""
+    try:
+        return json.dumps(env_config.to_dict(), sort_keys=True)
+    except ValueError:
+        return repr(env_config)
+
+
+class WaveByWaveFactory:
+    """Builds a :class:`WaveByWaveAgent` tuned for each env config it is given.
+
+    :func:`tune_wave_by_wave_agent` on the training seeds, with the env config's episode
+    cut to at most :data:`WAVE_BY_WAVE_TUNING_DURATION` (300 s); each env config is
+    tuned once and remembered (``tuned``: ``(R0, k, phi)`` by env config). The env
+    config must observe ``"position"`` and ``"velocity"`` and have one sea state.
+
+    Parameters
+    ----------
+    seeds : sequence of int
+        Wave seeds of the tuning episodes [-].
+    max_evaluations : int
+        Most law evaluations of each Nelder-Mead search [-].
+    """
+
+    def __init__(
+        self, seeds: Sequence[int] = WAVE_BY_WAVE_TUNING_SEEDS, max_evaluations: int = 100
+    ) -> None:
+        self.seeds = require_seeds("seeds", seeds)
+        self.max_evaluations = _count("max_evaluations", max_evaluations, 4)
+        self.tuned: dict[str, tuple[float, float, float]] = {}
+
+    def __call__(self, env_config: EnvConfig) -> WaveByWaveAgent:
+        """The tuned law for ``env_config``."""
+        cfg = _env_config(env_config, "WaveByWaveFactory")
+        _PhaseLaw(cfg, "WaveByWaveFactory")
+        peak_frequency_of(cfg)
+        key = _tuning_key(cfg)
+        if key not in self.tuned:
+            duration = min(cfg.episode_duration, WAVE_BY_WAVE_TUNING_DURATION)
+            steps = max(1, math.floor(duration / cfg.ctrl_dt + 1e-9))
+            tuning = cfg.replace(episode_duration=steps * cfg.ctrl_dt)
+            agent, _ = tune_wave_by_wave_agent(
+                tuning, seeds=self.seeds, max_evaluations=self.max_evaluations
+            )
+            self.tuned[key] = (agent.R0, agent.k, agent.phi)
+        return WaveByWaveAgent(*self.tuned[key], cfg)
+
+
+# ---------------------------------------------------------------------------- the table
+@dataclass(frozen=True)
+class WaveByWaveTable:
+    """Tuned laws ``(R0, k, phi)`` over a grid of sea states.
+
+    Interpolates bilinearly in ``(Hs, Tp)``: ``log R0``, and the law's Cartesian
+    coefficients ``k cos phi`` and ``k sin phi`` (so that ``phi`` never jumps across
+    its wrap-around); at a grid node this returns the stored law. Sea states outside the
+    grid take the nearest edge.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        With ``R0`` [ohm], ``k`` [-] and ``phi`` [rad] over coordinates ``Hs`` [m] and
+        ``Tp`` [s], as written by :func:`tune_wave_by_wave_table`.
+    """
+
+    dataset: xr.Dataset
+    _interp: RegularGridInterpolator = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("R0", "k", "phi"):
+            if name not in self.dataset or set(self.dataset[name].dims) != {"Hs", "Tp"}:
+                raise ValueError(f"dataset must hold {name} over the dimensions (Hs, Tp)")
+        r0, k, phi = (self.dataset[n].transpose("Hs", "Tp").values for n in ("R0", "k", "phi"))
+        if not np.all(np.isfinite(r0) & (r0 > 0)):
+            raise ValueError("R0 must be finite and > 0 ohm everywhere in the table")
+        if not np.all(np.isfinite(k) & np.isfinite(phi)):
+            raise ValueError("k and phi must be finite everywhere in the table")
+        hs, tp = self.dataset["Hs"].values, self.dataset["Tp"].values
+        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
+        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
+        values = np.stack([np.log(r0), k * np.cos(phi), k * np.sin(phi)], axis=-1)
+        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
+        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
+        object.__setattr__(self, "_interp", RegularGridInterpolator((grid_hs, grid_tp), values))
+
+    @classmethod
+    def from_netcdf(cls, path: str | Path) -> WaveByWaveTable:
+        """Read a table written by :func:`tune_wave_by_wave_table`."""
+        with xr.open_dataset(path) as ds:
+            return cls(ds.load())
+
+    @classmethod
+    def default(cls) -> WaveByWaveTable:
+        """The shipped table for the seed study's converter with Load A.
+
+        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s; its attributes record the
+        command and the settings that wrote it.
+        """
+        path = resources.files("wec_gym") / "data" / DEFAULT_WAVE_BY_WAVE_TABLE
+        with resources.as_file(path) as p:
+            return cls.from_netcdf(p)
+
+    def parameters(self, Hs: float, Tp: float) -> tuple[float, float, float]:
+        """``(R0 [ohm], k [-], phi [rad])`` for a sea state (Hs [m], Tp [s]).
+
+        ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
+        """
+        grid = self._interp.grid
+        h = float(np.clip(_real("Hs", Hs, 0.0, math.inf, "m"), grid[0][0], grid[0][-1]))
+        t = float(np.clip(_real("Tp", Tp, 0.0, math.inf, "s"), grid[1][0], grid[1][-1]))
+        log_r0, b, a = (float(v) for v in self._interp([[h, t]])[0])
+        k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
+        return math.exp(log_r0), k, phi
+
+
+class WaveByWaveTableAgent(BatchPredictor[None]):
+    """Told the episode's sea state, runs the phase law tuned for it in a table.
+
+    Reads ``Hs`` [m] and ``Tp`` [s] from the last two entries of the observation, which
+    :class:`~wec_gym.envs.SeaStateObservation` appends (``observes_sea_state`` is
+    ``True``, so :func:`wec_gym.evaluation.evaluate` wraps the env), looks up
+    ``(R0, k, phi)`` (:meth:`WaveByWaveTable.parameters`, remembered per sea state) and
+    acts as :class:`WaveByWaveAgent` with ``omega_p = 2 pi / Tp``.
+
+    Parameters
+    ----------
+    env_config : EnvConfig, optional
+        The env; it must observe ``"position"`` and ``"velocity"``. Default
+        ``EnvConfig()`` (which observes no position: pass one that does).
+    table : WaveByWaveTable, optional
+        Tuned laws; default the shipped table (:meth:`WaveByWaveTable.default`).
+    """
+
+    observes_sea_state = True
+
+    def __init__(
+        self, env_config: EnvConfig | None = None, table: WaveByWaveTable | None = None
+    ) -> None:
+        self.env_config = cfg = _env_config(env_config, "WaveByWaveTableAgent")
+        self._law = _PhaseLaw(cfg, "WaveByWaveTableAgent")
+        if table is not None and not isinstance(table, WaveByWaveTable):
+            raise TypeError(f"table must be a WaveByWaveTable or None; got {type(table).__name__}")
+        self.table = WaveByWaveTable.default() if table is None else table
+        self._size = cfg.observation_layout.size + 2
+        self._cache: dict[tuple[float, float], tuple[float, float, float, float]] = {}
+
+    def law(self, Hs: float, Tp: float) -> tuple[float, float, float, float]:
+        """``(R0 [ohm], k [-], phi [rad], omega_p [rad/s])`` for a sea state (Hs [m], Tp [s]).
+
+        ``R0`` is held inside the env's resistance range.
+        """
+        key = (float(Hs), float(Tp))
+        if key not in self._cache:
+            r0, k, phi = self.table.parameters(*key)
+            r_min, r_max = self._law.resistance_range
+            omega = _frequency(
+                "Tp of the observed sea state (as 2 pi / Tp)", 2.0 * math.pi / key[1]
+            )
+            self._cache[key] = (min(max(r0, r_min), r_max), k, phi, omega)
+        return self._cache[key]
+
+    def initial_memory(self) -> None:
+        """No memory: the sea state is in every observation."""
+        return None
+
+    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
+        """The action of the tuned law for the observed sea state."""
+        if observation.shape != (self._size,):
+            raise ValueError(
+                f"WaveByWaveTableAgent needs the observation with SeaStateObservation "
+                f"appended: {self._size} entries for this env config; got "
+                f"{observation.shape[0]}"
+            )
+        r0, k, phi, omega = self.law(float(observation[-2]), float(observation[-1]))
+        r = self._law.resistance(observation, omega, r0, k, phi)
+        return checked_action("resistance", r, self._law.resistance_range), None
+
+
+# ---------------------------------------------------------------------------- generator
+def _table_settings(
+    env_config: EnvConfig,
+    spectrum: str,
+    seeds: Sequence[int],
+    duration: float,
+    max_evaluations: int,
+    tol: float,
+) -> dict[str, Any]:
+    """What determines every row of a table, as canonical plain data (the journal header)."""
+    from wec_gym import __version__
+
+    base = env_config.to_dict()
+    base.pop("sea_state", None)
+    base.pop("episode_duration", None)
+    settings = {
+        "env_config": base,
+        "spectrum": spectrum,
+        "seeds": [int(s) for s in seeds],
+        "duration": float(duration),
+        "max_evaluations": int(max_evaluations),
+        "tol": float(tol),
+        "wec_gym_version": __version__,
+    }
+    canonical: dict[str, Any] = json.loads(json.dumps(settings))
+    return canonical
+
+
+class _TableJournal:
+    """Append-only record of a table: a settings header, then one line per sea state."""
+
+    def __init__(self, path: Path, settings: dict[str, Any]) -> None:
+        self.path = path
+        self.settings = settings
+
+    def resume(self) -> dict[tuple[float, float], dict[str, Any]]:
+        """The finished sea states; a new journal gets its header.
+
+        A cut last line (a killed run) is dropped with a warning and its sea state
+        computed again; a header with other settings, or any other bad line, raises a
+        ValueError naming the file and line.
+        """
+        raw = self.path.read_bytes() if self.path.exists() else b""
+        lines = raw.split(b"\n")
+        complete = raw.endswith(b"\n") or not raw
+        rows: dict[tuple[float, float], dict[str, Any]] = {}
+        header = False
+        offset = 0
+        for number, line in enumerate(lines, start=1):
+            start, offset = offset, offset + len(line) + 1
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+                ok = isinstance(record, dict) and (
+                    record.get("journal") == _JOURNAL_KIND
+                    if not header
+                    else all(key in record for key in ("Hs", "Tp", *_TABLE_VARIABLES))
+                )
+            except ValueError:
+                record, ok = None, False
+            if not ok and number == len(lines) and not complete:
+                warnings.warn(
+                    f"{self.path}, line {number}: the last line is cut off (the run writing "
+                    "it was killed); it is removed and its sea state computed again",
+                    RuntimeWarning,
+                    stacklevel=3,
+                )
+                os.truncate(self.path, start)
+                complete = True
+                break
+            if not ok:
+                raise ValueError(
+                    f"{self.path}, line {number} is not a record of a wave-by-wave table "
+                    "journal; repair or delete the journal, or pass another output"
+                )
+            if not header:
+                if (
+                    record.get("format") != _JOURNAL_FORMAT
+                    or record.get("settings") != self.settings
+                ):
+                    raise ValueError(
+                        f"the journal {self.path} was written with other settings "
+                        f"({record.get('settings')!r}), so its rows cannot be reused; pass "
+                        "another output, or delete the journal to start afresh"
+                    )
+                header = True
+            else:
+                rows[(float(record["Hs"]), float(record["Tp"]))] = record
+        if not complete:
+            self._write(b"\n")
+        if not header:
+            self.append(
+                {"journal": _JOURNAL_KIND, "format": _JOURNAL_FORMAT, "settings": self.settings}
+            )
+        return rows
+
+    def append(self, record: dict[str, Any]) -> None:
+        """Write one record as a whole line, flushed to disk."""
+        self._write(json.dumps(record).encode() + b"\n")
+
+    def _write(self, data: bytes) -> None:
+        fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view) :]
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def _grid_axis(name: str, values: Any, unit: str) -> list[float]:
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise ValueError(
+            f"{name} must be a sequence of distinct values > 0 {unit}; got {values!r}"
+        )
+    axis = [_real(f"{name}[{i}]", v, 1e-9, math.inf, unit) for i, v in enumerate(values)]
+    if not axis or len(set(axis)) != len(axis):
+        raise ValueError(
+            f"{name} must hold distinct values > 0 {unit}, at least one; got {values!r}"
+        )
+    return axis
+
+
+def tune_wave_by_wave_table(
+    Hs: Sequence[float] = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0),
+    Tp: Sequence[float] = (4.0, 6.0, 8.0, 10.0, 12.0),
+    seeds: Sequence[int] = WAVE_BY_WAVE_TUNING_SEEDS,
+    duration: float = WAVE_BY_WAVE_TUNING_DURATION,
+    output: str | Path | None = None,
+    *,
+    spectrum: str = "pierson-moskowitz",
+    env_config: EnvConfig | None = None,
+    max_evaluations: int = 100,
+    tol: float = 0.02,
+    progress: bool = True,
+    command: str | None = None,
+) -> xr.Dataset:
+    """Tune the phase law for every sea state of a grid, resumable, into a netCDF table.
+
+    Each sea state runs :func:`tune_wave_by_wave_agent` in ``env_config`` with the sea
+    state substituted, ``episode_duration = duration`` and the observations
+    ``("position", "velocity")``. Each finished sea state is appended at once to the
+    journal ``<output>.jsonl``, whose first line records the settings; a run started
+    again with the same ``output`` and settings reuses the journal's sea states (a
+    journal with other settings is refused). The table is written to ``output`` when
+    all are done. One process; sea states in turn.
+
+    Parameters
+    ----------
+    Hs, Tp : sequence of float
+        Significant wave heights [m] and peak periods [s] of the grid, distinct, > 0.
+    seeds : sequence of int
+        Training wave seeds of every tuning [-].
+    duration : float
+        Controlled time of each tuning episode, a whole multiple of ``ctrl_dt`` [s].
+    output : str or Path, optional
+        netCDF file of the table; its folder must exist. None: nothing written or
+        resumed.
+    spectrum : str
+        Spectrum of every sea state.
+    env_config : EnvConfig, optional
+        The plant, ``ctrl_dt``, warm-up, resistance range and wave components; default
+        ``EnvConfig()``.
+    max_evaluations : int
+        Most law evaluations of each Nelder-Mead search [-].
+    tol : float
+        Relative tolerance of each constant's search [-].
+    progress : bool
+        Show a progress bar of the sea states.
+    command : str, optional
+        The command line recorded in the table's attributes; default this process's.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``R0``, ``k``, ``phi``, ``P_law``, ``R_constant``, ``P_constant`` and
+        ``n_episodes`` over ``(Hs, Tp)``, with units, and the settings in ``attrs``.
+    """
+    hs_values = _grid_axis("Hs", Hs, "m")
+    tp_values = _grid_axis("Tp", Tp, "s")
+    seed_values = require_seeds("seeds", seeds)
+    base = _env_config(env_config, "tune_wave_by_wave_table")
+    try:
+        base = base.replace(observations=TABLE_OBSERVATIONS, history=1, episode_duration=duration)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"duration = {duration!r} does not fit env_config: {error}") from None
+    max_evaluations = _count("max_evaluations", max_evaluations, 4)
+    tol = _real("tol", tol, 1e-6, 0.5, "[-]")
+    configs = {}
+    for h in hs_values:  # every sea state of the grid, checked before any is tuned
+        for t in tp_values:
+            try:
+                sea = SeaState(Hs=h, Tp=t, spectrum=spectrum)
+                configs[(h, t)] = base.replace(sea_state=sea)
+            except ValueError as error:
+                raise ValueError(
+                    f"sea state (Hs={h:g} m, Tp={t:g} s) of the grid: {error}"
+                ) from None
+    settings = _table_settings(base, spectrum, seed_values, duration, max_evaluations, tol)
+    done: dict[tuple[float, float], dict[str, Any]] = {}
+    journal = None
+    if output is not None:
+        path, journal_path = _output_paths(output)
+        journal = _TableJournal(journal_path, settings)
+        done = journal.resume()
+    todo = [point for point in configs if point not in done]
+    with tqdm(total=len(configs), initial=len(configs) - len(todo), disable=not progress,
+              desc="sea states", unit="state") as bar:  # fmt: skip
+        for h, t in todo:
+            t0 = time.perf_counter()
+            agent, history = tune_wave_by_wave_agent(
+                configs[(h, t)], seed_values, max_evaluations=max_evaluations, tol=tol
+            )
+            constant = max((e for e in history if e[1] == 0.0), key=lambda e: e[3])
+            row = {
+                "Hs": h, "Tp": t, "R0": agent.R0, "k": agent.k, "phi": agent.phi,
+                "P_law": max(e[3] for e in history), "R_constant": constant[0],
+                "P_constant": constant[3], "n_episodes": len(history) * len(seed_values),
+                "wall_time": time.perf_counter() - t0,
+            }  # fmt: skip
+            done[(h, t)] = row
+            if journal is not None:
+                journal.append(row)
+            bar.update()
+    data = {
+        name: (
+            ("Hs", "Tp"),
+            np.array([[done[(h, t)][name] for t in tp_values] for h in hs_values]),
+            {"units": units, "long_name": long_name},
+        )
+        for name, (units, long_name) in _TABLE_VARIABLES.items()
+    }
+    ds = xr.Dataset(
+        data,
+        coords={
+            "Hs": ("Hs", hs_values, {"units": "m", "long_name": "significant wave height"}),
+            "Tp": ("Tp", tp_values, {"units": "s", "long_name": "peak period"}),
+        },
+        attrs={
+            "title": "wave-by-wave resistor law R = R0 exp(k sin(2 theta + phi)), "
+            "theta = atan2(-v / omega_p, z), omega_p = 2 pi / Tp, tuned per sea state",
+            "command": command if command is not None else shlex.join(sys.argv),
+            "settings": json.dumps(settings, sort_keys=True),
+            "spectrum": spectrum,
+            "seeds": str(list(seed_values)),
+            "duration": float(duration),
+            "ctrl_dt": float(base.ctrl_dt),
+            "warmup": float(base.warmup),
+            "max_evaluations": int(max_evaluations),
+            "tol": float(tol),
+            "search": "golden-section constant, then Nelder-Mead on (log R0, k cos phi, "
+            "k sin phi), common random numbers (tune_wave_by_wave_agent)",
+            "wall_time": float(sum(done[p].get("wall_time", 0.0) for p in configs)),
+            "wall_time_units": "s",
+        },
+    )
+    if output is not None:
+        _write_netcdf(ds, path)
+    return ds
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of the table generator (``wec-gym wave-by-wave-table``)."""
+    parser.add_argument("--output", required=True, help="netCDF file of the table")
+    parser.add_argument("--Hs", type=float, nargs="+", default=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+                        help="significant wave heights [m]")  # fmt: skip
+    parser.add_argument("--Tp", type=float, nargs="+", default=[4.0, 6.0, 8.0, 10.0, 12.0],
+                        help="peak periods [s]")  # fmt: skip
+    parser.add_argument("--seeds", type=int, nargs="+", default=list(WAVE_BY_WAVE_TUNING_SEEDS),
+                        help="training wave seeds")  # fmt: skip
+    parser.add_argument("--duration", type=float, default=WAVE_BY_WAVE_TUNING_DURATION,
+                        help="controlled time of each tuning episode [s]")  # fmt: skip
+    parser.add_argument("--spectrum", default="pierson-moskowitz", help="spectrum shape")
+    parser.add_argument("--max-evaluations", type=int, default=100,
+                        help="most law evaluations of each Nelder-Mead search")  # fmt: skip
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace, command: str) -> int:
+    """Write the table that ``args`` (from :func:`add_arguments`) ask for.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+    command : str
+        The command line, recorded in the table's attributes.
+
+    Returns
+    -------
+    int
+        The exit status (0).
+    """
+    ds = tune_wave_by_wave_table(
+        args.Hs, args.Tp, args.seeds, args.duration, args.output,
+        spectrum=args.spectrum, max_evaluations=args.max_evaluations,
+        progress=not args.no_progress, command=command,
+    )  # fmt: skip
+    gain = ds["P_law"] / ds["P_constant"] - 1.0
+    print(
+        f"wrote {args.output}: {ds.sizes['Hs'] * ds.sizes['Tp']} sea states, gain over the "
+        f"best constant {100 * float(gain.min()):.1f} to {100 * float(gain.max()):.1f} %"
+    )
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Command line of :func:`tune_wave_by_wave_table` (also ``wec-gym wave-by-wave-table``).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status (0).
+    """
+    parser = argparse.ArgumentParser(
+        prog="wec-gym wave-by-wave-table", description=TABLE_COMMAND_DESCRIPTION
+    )
+    add_arguments(parser)
+    words = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse_args(words)
+    return run(args, shlex.join(["wec-gym", "wave-by-wave-table", *words]))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
