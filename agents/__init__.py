@@ -18,6 +18,14 @@ from .baselines import (
 from .policies import ObservationNormalization, RLPolicy, load_policy
 from .preview import PreviewAgent, PreviewObservation
 from .suite import default_controllers
+from .wave_by_wave import (
+    WaveByWaveAgent,
+    WaveByWaveFactory,
+    WaveByWaveTable,
+    WaveByWaveTableAgent,
+    tune_wave_by_wave_agent,
+    tune_wave_by_wave_table,
+)
 
 __all__ = [
     "BatchPredictor",
@@ -31,7 +39,13 @@ __all__ = [
     "RLPolicy",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
+    "WaveByWaveAgent",
+    "WaveByWaveFactory",
+    "WaveByWaveTable",
+    "WaveByWaveTableAgent",
     "default_controllers",
     "load_policy",
     "tune_switching_agent",
+    "tune_wave_by_wave_agent",
+    "tune_wave_by_wave_table",
 ]

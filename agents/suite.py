@@ -30,6 +30,7 @@ from .baselines import (
     tune_switching_agent,
 )
 from .preview import PreviewAgent
+from .wave_by_wave import WaveByWaveFactory
 
 __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
@@ -131,6 +132,11 @@ def default_controllers(
     ``"switching"``
         :class:`SwitchingLoadAgent`, tuned per sea state on training seeds
         (:class:`SwitchingFactory`), or with fixed resistances.
+    ``"wave-by-wave"``
+        :class:`~agents.wave_by_wave.WaveByWaveAgent`, ``R = R0 exp(k sin(2 theta +
+        phi))`` of the buoy's phase, its three parameters tuned per sea state on training
+        seeds (:class:`~agents.wave_by_wave.WaveByWaveFactory`); it observes the heave
+        position besides the env config's observations.
 
     Parameters
     ----------
@@ -182,6 +188,13 @@ def default_controllers(
         r_min, r_max = cfg.resistance_range
         return ConstantLoadAgent(math.sqrt(r_min * r_max), cfg)
 
+    wave_by_wave_factory = WaveByWaveFactory()
+
+    def wave_by_wave(cfg: EnvConfig) -> Predictor:
+        if "position" not in cfg.observations:
+            cfg = cfg.replace(observations=(*cfg.observations, "position"))
+        return wave_by_wave_factory(cfg)
+
     def sea_state_table(cfg: EnvConfig) -> Predictor:
         return SeaStateOracleAgent(cfg, table=table)
 
@@ -193,6 +206,7 @@ def default_controllers(
         "sea-state-table": sea_state_table,
         "estimated-sea-state": estimated_sea_state,
         "switching": switching_factory,
+        "wave-by-wave": wave_by_wave,
     }
     if preview is not None:
         if not isinstance(preview, Mapping):

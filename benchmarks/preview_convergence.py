@@ -9,7 +9,9 @@ already there is not repeated, so the study resumes where it stopped; the markdo
 table is written at the end.
 
 Run: ``python benchmarks/preview_convergence.py --output docs/preview_convergence.md``
-(about 40 min on one core; ``--seeds``, ``--duration`` for less).
+(about 40 min on one core; ``--seeds``, ``--duration`` for less; ``--sea-states
+long-swell-jonswap --vary horizon`` adds the long swell's horizon study to the same
+journal and table).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from agents.preview import PreviewAgent
-from wec_gym.benchmark import QUICK, BenchmarkSeaState, BenchmarkSuite, reference_loads
+from wec_gym.benchmark import FULL, QUICK, BenchmarkSeaState, BenchmarkSuite, reference_loads
 from wec_gym.envs import SeaState
 from wec_gym.evaluation import evaluate
 
@@ -39,14 +41,15 @@ SEA_STATES = (
     BenchmarkSeaState(
         "hs1.5-tp9", SeaState(Hs=1.5, Tp=9.0), description="Pierson-Moskowitz, Hs 1.5 m, Tp 9 s"
     ),
+    FULL.sea_state("long-swell-jonswap"),
 )
 
 
-def settings_list() -> list[dict[str, Any]]:
-    """The base settings, then each variation of one setting."""
+def settings_list(vary: list[str]) -> list[dict[str, Any]]:
+    """The base settings, then each variation of one of the settings ``vary``."""
     out = [dict(BASE)]
-    for key, values in VARIATIONS.items():
-        out += [dict(BASE, **{key: v}) for v in values]
+    for key in vary:
+        out += [dict(BASE, **{key: v}) for v in VARIATIONS[key]]
     return out
 
 
@@ -55,7 +58,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--output", type=Path, default=Path("docs/preview_convergence.md"))
     parser.add_argument("--seeds", type=int, nargs="+", default=[1000])
     parser.add_argument("--duration", type=float, default=300.0)
+    names = [sea.name for sea in SEA_STATES]
+    parser.add_argument("--sea-states", nargs="+", choices=names, default=names[:2])
+    parser.add_argument("--vary", nargs="+", choices=list(VARIATIONS), default=list(VARIATIONS))
     args = parser.parse_args(argv)
+    seas = [sea for sea in SEA_STATES if sea.name in args.sea_states]
     journal = args.output.with_suffix(".jsonl")
     done: dict[str, dict[str, Any]] = {}
     if journal.exists():
@@ -64,10 +71,10 @@ def main(argv: list[str] | None = None) -> None:
                 row = json.loads(line)
                 done[row["key"]] = row
     suite = BenchmarkSuite(
-        "preview-convergence", SEA_STATES, seeds=tuple(args.seeds),
+        "preview-convergence", tuple(seas), seeds=tuple(args.seeds),
         episode_duration=args.duration, warmup=QUICK.warmup,
     )  # fmt: skip
-    for sea in SEA_STATES:
+    for sea in seas:
         cfg = suite.env_config_for(sea)
         ref = reference_loads(suite, sea)
         oracle_key = json.dumps([sea.name, "oracle", args.seeds, args.duration])
@@ -80,7 +87,7 @@ def main(argv: list[str] | None = None) -> None:
             with journal.open("a") as f:
                 f.write(json.dumps(row) + "\n")
         oracle_power = np.array(done[oracle_key]["power"])
-        for settings in settings_list():
+        for settings in settings_list(args.vary):
             key = json.dumps([sea.name, settings, args.seeds, args.duration], sort_keys=True)
             if key in done:
                 continue

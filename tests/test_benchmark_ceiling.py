@@ -137,3 +137,34 @@ def test_the_suite_adds_the_preview_only_when_asked() -> None:
         default_controllers(switching="fixed", preview=3.0)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="horizon"):
         default_controllers(switching="fixed", preview={"horizon": -1.0})
+
+
+class _PositionReader:
+    """Holds one action; checks that it sees its own, longer observation."""
+
+    def __init__(self, env_config: EnvConfig) -> None:
+        self.env_config = env_config.replace(observations=(*env_config.observations, "position"))
+        self.size = self.env_config.observation_layout.size
+        self.seen: set[int] = set()
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        self.seen.add(np.asarray(observation).shape[-1])
+        return np.zeros(1, dtype=np.float32), state
+
+
+def test_a_factory_may_build_a_controller_that_observes_more() -> None:
+    suite = BenchmarkSuite(
+        "plain", SUITE.sea_states[:1], (1000,), 10.0, warmup=10.0, oracle_seeds=(0,),
+        tolerance=0.05, trace_sea_state="irregular",
+    )  # fmt: skip
+    built: list[_PositionReader] = []
+
+    def factory(cfg: EnvConfig) -> _PositionReader:
+        built.append(_PositionReader(cfg))
+        return built[-1]
+
+    out = benchmark.run({"reader": factory}, suite, progress=False, trace=False)
+    (reader,) = built
+    assert reader.seen == {reader.size}
+    assert reader.size == suite.env_config.observation_layout.size + 1
+    assert out.row("irregular", "reader").evaluation.seeds == (1000,)

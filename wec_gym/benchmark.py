@@ -1026,7 +1026,8 @@ def run(
         Name to controller. A :class:`~wec_gym.evaluation.Predictor` runs as it is; a
         callable without ``predict`` is a factory, called with the env config of each sea
         state (``factory(env_config) -> Predictor``), so that a baseline can build (and
-        tune) itself for it. A Predictor with an ``env_config`` attribute (a trained
+        tune) itself for it; if what it builds has an ``env_config`` of its own (more
+        observations), it runs on that, with the suite's sea and episode settings. A Predictor with an ``env_config`` attribute (a trained
         policy, see :func:`agents.policies.load_policy`) runs on its own env config
         (observations, history, ``ctrl_dt``) with the suite's sea state and episode
         settings substituted (:meth:`BenchmarkSuite.env_config_for`); its plant must be
@@ -1124,6 +1125,15 @@ def run(
                 t0 = time.perf_counter()
                 run_cfg = suite.env_config_for(sea, own[name])
                 predictor = _build(name, c, run_cfg)
+                made_for = _own_env_config(name, predictor)
+                if made_for is not None and made_for != run_cfg:
+                    # a factory's controller observing more: its env, the suite's waves
+                    if not _same_plant(made_for, suite.env_config):
+                        raise ValueError(
+                            f"controllers[{name!r}] built a controller for another converter "
+                            "(env_config.config) than the suite's"
+                        )
+                    run_cfg = suite.env_config_for(sea, made_for)
                 built[(sea.name, name)] = (predictor, run_cfg)
                 evaluation = evaluate(predictor, run_cfg, suite.seeds, n_envs=n_envs)
                 rows.append(

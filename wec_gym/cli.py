@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import shlex
 import sys
 import time
 from collections.abc import Sequence
@@ -221,6 +222,17 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_parser(
             "tune",
             help="search hyperparameters with Ray Tune (Optuna, ASHA); writes the best as YAML",
+            formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        )
+    )
+    from agents.wave_by_wave import TABLE_COMMAND_DESCRIPTION
+    from agents.wave_by_wave import add_arguments as add_table_arguments
+
+    add_table_arguments(
+        sub.add_parser(
+            "wave-by-wave-table",
+            help="tune the wave-by-wave resistor law over a grid of sea states (netCDF)",
+            description=TABLE_COMMAND_DESCRIPTION,
             formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         )
     )
@@ -661,6 +673,13 @@ def _tune(args: argparse.Namespace) -> int:
     return run_tune(args)
 
 
+def _wave_by_wave_table(args: argparse.Namespace) -> int:
+    """``wec-gym wave-by-wave-table``: the tuned law over a grid (see :mod:`agents.wave_by_wave`)."""
+    from agents.wave_by_wave import run
+
+    return run(args, shlex.join(["wec-gym", *sys.argv[1:]]))
+
+
 def _benchmark(args: argparse.Namespace) -> int:
     """``wec-gym benchmark``: every controller on the same held-out waves."""
     from training.benchmark_cli import run
@@ -684,6 +703,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "train": _train,
         "tune": _tune,
         "benchmark": _benchmark,
+        "wave-by-wave-table": _wave_by_wave_table,
     }
     from .distributed import RayNotInstalledError
 
