@@ -55,18 +55,19 @@ FIXED_SWITCHING_RESISTANCES = (2.3, 5.1)
 
 #: Name of the clairvoyant preview reference among the controllers.
 PREVIEW = "preview"
-#: Look-ahead of the preview reference in the full suite: within 0.1 % of the longest
-#: horizon, grid and refinement tried on the seed study's irregular sea
+#: Look-ahead of the preview reference in the full suite: a 3 s horizon and 12 candidate
+#: resistances per interval come within 0.15 % of a 6 s horizon and of 16 candidates on
+#: the seed study's irregular sea, at Hs 1.5 m / Tp 9 s and on the long swell
 #: (``benchmarks/preview_convergence.py``, ``docs/preview_convergence.md``).
 PREVIEW_SETTINGS: dict[str, Any] = {
     "horizon": 3.0,
-    "candidates": 8,
+    "candidates": 12,
     "sweeps": 1,
     "lookahead_dt": 5e-3,
 }
-#: A cheaper look-ahead for the quick suite (2 s: about 10 % less gain than converged
-#: on the seed study's irregular sea).
-QUICK_PREVIEW_SETTINGS: dict[str, Any] = dict(PREVIEW_SETTINGS, horizon=2.0)
+#: A cheaper look-ahead for the quick suite: a 2 s horizon and 8 candidates, about 2 %
+#: less load power than converged on the seed study's irregular sea.
+QUICK_PREVIEW_SETTINGS: dict[str, Any] = dict(PREVIEW_SETTINGS, horizon=2.0, candidates=8)
 
 
 def _key(env_config: EnvConfig) -> str:

@@ -32,7 +32,7 @@ from wec_gym.evaluation import evaluate
 BASE = {"horizon": 4.0, "candidates": 8, "sweeps": 1, "lookahead_dt": 5e-3}
 VARIATIONS: dict[str, tuple[Any, ...]] = {
     "horizon": (1.0, 2.0, 3.0, 5.0, 6.0),
-    "candidates": (4, 6, 12),
+    "candidates": (4, 6, 12, 16),
     "sweeps": (2,),
     "lookahead_dt": (2.5e-3, 1e-3),
 }
@@ -64,6 +64,7 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     seas = [sea for sea in SEA_STATES if sea.name in args.sea_states]
     journal = args.output.with_suffix(".jsonl")
+    args.output.parent.mkdir(parents=True, exist_ok=True)
     done: dict[str, dict[str, Any]] = {}
     if journal.exists():
         for line in journal.read_text().splitlines():
@@ -72,7 +73,7 @@ def main(argv: list[str] | None = None) -> None:
                 done[row["key"]] = row
     suite = BenchmarkSuite(
         "preview-convergence", tuple(seas), seeds=tuple(args.seeds),
-        episode_duration=args.duration, warmup=QUICK.warmup,
+        episode_duration=args.duration, warmup=QUICK.warmup, trace_sea_state=seas[0].name,
     )  # fmt: skip
     for sea in seas:
         cfg = suite.env_config_for(sea)
