@@ -24,7 +24,9 @@ from typing import Any
 
 import numpy as np
 
+from agents.baselines import ConstantLoadAgent
 from agents.preview import PreviewAgent
+from agents.suite import PREVIEW_SETTINGS, QUICK_PREVIEW_SETTINGS
 from wec_gym.benchmark import FULL, QUICK, BenchmarkSeaState, BenchmarkSuite, reference_loads
 from wec_gym.envs import SeaState
 from wec_gym.evaluation import evaluate
@@ -46,11 +48,12 @@ SEA_STATES = (
 
 
 def settings_list(vary: list[str]) -> list[dict[str, Any]]:
-    """The base settings, then each variation of one of the settings ``vary``."""
+    """The base settings, each variation of one of the settings ``vary``, and the
+    benchmark's own settings (full and quick suites)."""
     out = [dict(BASE)]
     for key in vary:
         out += [dict(BASE, **{key: v}) for v in VARIATIONS[key]]
-    return out
+    return [*out, dict(PREVIEW_SETTINGS), dict(QUICK_PREVIEW_SETTINGS)]
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -77,11 +80,9 @@ def main(argv: list[str] | None = None) -> None:
     )  # fmt: skip
     for sea in seas:
         cfg = suite.env_config_for(sea)
-        ref = reference_loads(suite, sea)
         oracle_key = json.dumps([sea.name, "oracle", args.seeds, args.duration])
         if oracle_key not in done:
-            from agents.baselines import ConstantLoadAgent
-
+            ref = reference_loads(suite, sea)
             oracle = evaluate(ConstantLoadAgent(ref.oracle_resistance, cfg), cfg, args.seeds)
             row = {"key": oracle_key, "sea": sea.name, "power": oracle.mean_load_power.tolist()}
             done[oracle_key] = row
@@ -105,22 +106,67 @@ def main(argv: list[str] | None = None) -> None:
             with journal.open("a") as f:
                 f.write(json.dumps(row) + "\n")
             print(f"{sea.name} {settings}: ratio {np.mean(row['ratio']):.4f}, {wall:.0f} s")
+    rows = [row for row in done.values() if "settings" in row]
     lines = [
         "# Convergence of the clairvoyant preview reference",
         "",
         f"Written by `python benchmarks/preview_convergence.py` (seeds {args.seeds}, "
         f"{args.duration:g} s episodes after {QUICK.warmup:g} s warm-up, the suite env's "
-        "0.25 s control interval). Ratio: load power over the golden-section oracle's on "
-        "the same waves. Wall: seconds per episode on one core. One setting varies at a "
-        f"time from the base {BASE}.",
+        "0.25 s control interval and 1 ms plant step). Ratio: load power over the "
+        "golden-section oracle's on the same waves. Wall: seconds per episode on one core "
+        "(several studies shared the machine's two cores, so read them as rough). One "
+        f"setting varies at a time from the base {BASE}.",
+        "",
+        "## How the ceiling rises with each setting",
+        "",
+        "Load power at each value of one setting, the others at the base; in brackets the "
+        "rise over the previous value.",
+        "",
+    ]
+    for sea in {row["sea"]: None for row in rows}:
+        lines.append(f"- **{sea}**:")
+        for key in BASE:
+            points = sorted(
+                (row["settings"][key], float(np.mean(row["ratio"])))
+                for row in rows
+                if row["sea"] == sea
+                and all(row["settings"][k] == v for k, v in BASE.items() if k != key)
+            )
+            text = [
+                f"{value:g}: {ratio:.4f}"
+                + ("" if i == 0 else f" ({100 * (ratio / points[i - 1][1] - 1):+.2f} %)")
+                for i, (value, ratio) in enumerate(points)
+            ]
+            lines.append(f"  - {key}: " + ", ".join(text))
+    lines += [
+        "",
+        "## The benchmark's settings",
+        "",
+        "Against the best run of each sea state:",
+        "",
+    ]
+    for sea in {row["sea"]: None for row in rows}:
+        here = [row for row in rows if row["sea"] == sea]
+        best = max(here, key=lambda row: float(np.mean(row["ratio"])))
+        for name, settings in (("full", PREVIEW_SETTINGS), ("quick", QUICK_PREVIEW_SETTINGS)):
+            match = [row for row in here if row["settings"] == settings]
+            if match:
+                ratio = float(np.mean(match[0]["ratio"]))
+                top = float(np.mean(best["ratio"]))
+                lines.append(
+                    f"- {sea}, {name} suite {settings}: ratio {ratio:.4f}, "
+                    f"{100 * (ratio / top - 1):+.2f} % against the best run "
+                    f"({top:.4f}, {best['settings']}), {match[0]['wall_per_episode']:.0f} s"
+                )
+    lines += [
+        "",
+        "## All runs",
         "",
         "| sea state | horizon [s] | candidates | sweeps | look-ahead dt [ms] | P_load [W] "
         "| ratio to oracle | wall [s] |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for row in done.values():
-        if "settings" not in row:
-            continue
+    for row in rows:
         s = row["settings"]
         lines.append(
             f"| {row['sea']} | {s['horizon']:g} | {s['candidates']} | {s['sweeps']} | "
