@@ -8,10 +8,11 @@ same waves. Each finished run is appended to ``<output>.jsonl`` at once, and a r
 already there is not repeated, so the study resumes where it stopped; the markdown
 table is written at the end.
 
-Run: ``python benchmarks/preview_convergence.py --output docs/preview_convergence.md``
-(about 40 min on one core; ``--seeds``, ``--duration`` for less; ``--sea-states
-long-swell-jonswap --vary horizon`` adds the long swell's horizon study to the same
-journal and table).
+Run: ``python benchmarks/preview_convergence.py --output docs/preview_convergence.md
+--sea-states seed-irregular hs1.5-tp9 long-swell-jonswap --vary horizon`` after the
+default run (about 40 min on one core in all; ``--seeds``, ``--duration`` for less). The
+journal ``docs/preview_convergence.jsonl`` holds every run, so a rerun only rewrites
+the page.
 """
 
 from __future__ import annotations
