@@ -38,11 +38,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import shlex
 import sys
 import time
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
@@ -58,7 +56,12 @@ from tqdm.auto import tqdm
 
 from wec_gym.envs import OBSERVABLES, EnvConfig, RegularSea, SeaState, SeaStateDistribution
 from wec_gym.evaluation import evaluate
-from wec_gym.optimize import _output_paths, _write_netcdf, golden_section_maximum
+from wec_gym.optimize import (
+    SeaStateJournal,
+    golden_section_maximum,
+    journaled_output_paths,
+    write_netcdf_atomically,
+)
 from wec_gym.physics.checks import require_seeds
 
 from .base import BatchPredictor, checked_action
@@ -106,7 +109,6 @@ TABLE_COMMAND_DESCRIPTION = (
     "Tune the wave-by-wave resistor law R = R0 exp(k sin(2 theta + phi)) over a grid of sea "
     "states into a netCDF table (resumable through <output>.jsonl)."
 )
-_JOURNAL_FORMAT = 1
 
 
 # ---------------------------------------------------------------------------- checks
@@ -579,90 +581,6 @@ def _table_settings(
     return canonical
 
 
-class _TableJournal:
-    """Append-only record of a table: a settings header, then one line per sea state."""
-
-    def __init__(self, path: Path, settings: dict[str, Any]) -> None:
-        self.path = path
-        self.settings = settings
-
-    def resume(self) -> dict[tuple[float, float], dict[str, Any]]:
-        """The finished sea states; a new journal gets its header.
-
-        A cut last line (a killed run) is dropped with a warning and its sea state
-        computed again; a header with other settings, or any other bad line, raises a
-        ValueError naming the file and line.
-        """
-        raw = self.path.read_bytes() if self.path.exists() else b""
-        lines = raw.split(b"\n")
-        complete = raw.endswith(b"\n") or not raw
-        rows: dict[tuple[float, float], dict[str, Any]] = {}
-        header = False
-        offset = 0
-        for number, line in enumerate(lines, start=1):
-            start, offset = offset, offset + len(line) + 1
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-                ok = isinstance(record, dict) and (
-                    record.get("journal") == _JOURNAL_KIND
-                    if not header
-                    else all(key in record for key in ("Hs", "Tp", *_TABLE_VARIABLES))
-                )
-            except ValueError:
-                record, ok = None, False
-            if not ok and number == len(lines) and not complete:
-                warnings.warn(
-                    f"{self.path}, line {number}: the last line is cut off (the run writing "
-                    "it was killed); it is removed and its sea state computed again",
-                    RuntimeWarning,
-                    stacklevel=3,
-                )
-                os.truncate(self.path, start)
-                complete = True
-                break
-            if not ok:
-                raise ValueError(
-                    f"{self.path}, line {number} is not a record of a wave-by-wave table "
-                    "journal; repair or delete the journal, or pass another output"
-                )
-            if not header:
-                if (
-                    record.get("format") != _JOURNAL_FORMAT
-                    or record.get("settings") != self.settings
-                ):
-                    raise ValueError(
-                        f"the journal {self.path} was written with other settings "
-                        f"({record.get('settings')!r}), so its rows cannot be reused; pass "
-                        "another output, or delete the journal to start afresh"
-                    )
-                header = True
-            else:
-                rows[(float(record["Hs"]), float(record["Tp"]))] = record
-        if not complete:
-            self._write(b"\n")
-        if not header:
-            self.append(
-                {"journal": _JOURNAL_KIND, "format": _JOURNAL_FORMAT, "settings": self.settings}
-            )
-        return rows
-
-    def append(self, record: dict[str, Any]) -> None:
-        """Write one record as a whole line, flushed to disk."""
-        self._write(json.dumps(record).encode() + b"\n")
-
-    def _write(self, data: bytes) -> None:
-        fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
-        try:
-            view = memoryview(data)
-            while view:
-                view = view[os.write(fd, view) :]
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-
-
 def _grid_axis(name: str, values: Any, unit: str) -> list[float]:
     if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
         raise ValueError(
@@ -755,8 +673,10 @@ def tune_wave_by_wave_table(
     done: dict[tuple[float, float], dict[str, Any]] = {}
     journal = None
     if output is not None:
-        path, journal_path = _output_paths(output)
-        journal = _TableJournal(journal_path, settings)
+        path, journal_path = journaled_output_paths(output)
+        journal = SeaStateJournal(
+            journal_path, settings, kind=_JOURNAL_KIND, fields=("Hs", "Tp", *_TABLE_VARIABLES)
+        )
         done = journal.resume()
     todo = [point for point in configs if point not in done]
     with tqdm(total=len(configs), initial=len(configs) - len(todo), disable=not progress,
@@ -810,7 +730,7 @@ def tune_wave_by_wave_table(
         },
     )
     if output is not None:
-        _write_netcdf(ds, path)
+        write_netcdf_atomically(ds, path)
     return ds
 
 

@@ -41,15 +41,18 @@ from .physics.waves import IrregularWave, RealisedWave, Wave, wave_power
 __all__ = [
     "LoadOptimum",
     "NonUnimodalWarning",
+    "SeaStateJournal",
     "SearchResult",
     "TruncatedJournalWarning",
     "golden_section_maximum",
+    "journaled_output_paths",
     "optimize_load",
     "plot_history",
     "plot_sweep",
     "sweep_sea_states",
     "sweep_settings",
     "wave_power",
+    "write_netcdf_atomically",
 ]
 
 INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0  # 0.618...
@@ -463,7 +466,7 @@ def _check_sweep_config(config: WECConfig) -> None:
         )
 
 
-def _output_paths(output: str | os.PathLike[str]) -> tuple[Path, Path]:
+def journaled_output_paths(output: str | os.PathLike[str]) -> tuple[Path, Path]:
     """The netCDF file and its journal, after checking that both can be written.
 
     Nothing is computed before this check: the folder must exist, neither path may be a
@@ -603,14 +606,14 @@ def _settings_differences(recorded: object, current: object, path: str = "") -> 
     return [f"{path or 'settings'}: {recorded!r} in the journal, {current!r} now"]
 
 
-def _row_error(record: object) -> str | None:
-    """Why ``record`` is not a finished sea state of the journal, or None if it is one."""
+def _row_error(record: object, fields: tuple[str, ...] = _ROW_KEYS) -> str | None:
+    """Why ``record`` is not a finished sea state with ``fields``, or None if it is one."""
     if not isinstance(record, dict):
         return f"a {type(record).__name__}, not a JSON object"
-    missing = [key for key in _ROW_KEYS if key not in record]
+    missing = [key for key in fields if key not in record]
     if missing:
         return f"fields {missing} are missing"
-    bad = [key for key in _ROW_KEYS if not _is_real(record[key])]
+    bad = [key for key in fields if not _is_real(record[key])]
     if bad:
         return f"fields {bad} are not numbers"
     if not all(math.isfinite(record[k]) and record[k] > 0 for k in ("Hs", "Tp")):
@@ -618,18 +621,40 @@ def _row_error(record: object) -> str | None:
     return None
 
 
-class _SweepJournal:
-    """The append-only record of a sweep: a header line, then one line per sea state.
+class SeaStateJournal:
+    """The append-only record of work over a grid of sea states: a header line, then one
+    line per finished sea state.
 
-    The header ``{"journal": JOURNAL_KIND, "format": JOURNAL_FORMAT, "settings": ...}``
-    holds :func:`sweep_settings`; each following line is one finished sea state with its
-    ``Hs`` [m] and ``Tp`` [s]. Lines are written whole, each ending with a newline, by the
-    sweeping process only.
+    The header ``{"journal": kind, "format": JOURNAL_FORMAT, "settings": ...}`` holds the
+    settings that determine a row; each following line is one finished sea state with
+    its ``Hs`` [m] and ``Tp`` [s] and the numbers ``fields``. Lines are written whole,
+    each ending with a newline, by one process only. The sweep's journal
+    (:func:`sweep_sea_states`) is one; the wave-by-wave law's table
+    (``agents.wave_by_wave``) keeps another.
+
+    Parameters
+    ----------
+    path : Path
+        The journal file.
+    settings : dict
+        JSON-ready settings that the header must record for rows to be reused.
+    kind : str
+        What the journal records (its header's ``"journal"``).
+    fields : tuple of str
+        Numeric fields every row holds (``"Hs"`` and ``"Tp"`` among them).
     """
 
-    def __init__(self, path: Path, settings: dict[str, Any]) -> None:
+    def __init__(
+        self,
+        path: Path,
+        settings: dict[str, Any],
+        kind: str = JOURNAL_KIND,
+        fields: tuple[str, ...] = _ROW_KEYS,
+    ) -> None:
         self.path = path
         self.settings = settings
+        self.kind = kind
+        self.fields = tuple(fields)
         self._ends_with_newline = True
 
     def resume(self) -> dict[tuple[float, float], dict[str, Any]]:
@@ -660,13 +685,17 @@ class _SweepJournal:
                 continue
             try:
                 record = json.loads(line)
-                reason = self._header_error(record) if not header_seen else _row_error(record)
+                reason = (
+                    self._header_error(record)
+                    if not header_seen
+                    else _row_error(record, self.fields)
+                )
             except ValueError as error:  # JSONDecodeError and UnicodeDecodeError
                 record, reason = None, f"not JSON ({error})"
             cut = number == len(lines) and not self._ends_with_newline
             if reason is not None and cut:
                 warnings.warn(
-                    f"{self.path}, line {number}: the last line is cut off (the sweep writing "
+                    f"{self.path}, line {number}: the last line is cut off (the run writing "
                     "it was killed); it is removed and its sea state computed again",
                     TruncatedJournalWarning,
                     stacklevel=3,
@@ -676,7 +705,7 @@ class _SweepJournal:
                 break
             if reason is not None:
                 raise ValueError(
-                    f"{self.path}, line {number} is not a record of a sea-state sweep journal: "
+                    f"{self.path}, line {number} is not a record of a {self.kind!r} journal: "
                     f"{reason}. Repair or delete the journal, or pass another output"
                 )
             if not header_seen:
@@ -686,14 +715,14 @@ class _SweepJournal:
                 rows.setdefault((float(record["Hs"]), float(record["Tp"])), record)
         if not header_seen:
             self._append(
-                {"journal": JOURNAL_KIND, "format": JOURNAL_FORMAT, "settings": self.settings}
+                {"journal": self.kind, "format": JOURNAL_FORMAT, "settings": self.settings}
             )
         elif not self._ends_with_newline:
             self._write(b"\n")
         return rows
 
     def _header_error(self, record: object) -> str | None:
-        if isinstance(record, dict) and record.get("journal") == JOURNAL_KIND:
+        if isinstance(record, dict) and record.get("journal") == self.kind:
             if record.get("format") != JOURNAL_FORMAT:
                 return (
                     f"journal format {record.get('format')!r}, but this version of wec-gym "
@@ -702,7 +731,7 @@ class _SweepJournal:
             if not isinstance(record.get("settings"), dict):
                 return "the header holds no settings"
             return None
-        if _row_error(record) is None:
+        if _row_error(record, self.fields) is None:
             return (
                 "the first record is a sea state, not the settings header (the journal was "
                 "written by an earlier version of wec-gym, whose rows cannot be matched to "
@@ -714,8 +743,8 @@ class _SweepJournal:
         differences = _settings_differences(recorded, self.settings)
         if differences:
             raise ValueError(
-                f"the journal {self.path} (header on line {number}) was written by a sweep "
-                "with other settings, so its rows cannot be reused: "
+                f"the journal {self.path} (header on line {number}) was written with other "
+                "settings, so its rows cannot be reused: "
                 + "; ".join(differences)
                 + ". Pass another output, or delete the journal to start afresh"
             )
@@ -987,7 +1016,7 @@ def sweep_sea_states(
     _check_workers(workers)
     _check_backend(backend, ray_address)
     done: dict[tuple[float, float], dict[str, Any]] = {}
-    journal: _SweepJournal | None = None
+    journal: SeaStateJournal | None = None
     if output is not None:
         try:
             settings = sweep_settings(
@@ -997,8 +1026,8 @@ def sweep_sea_states(
             raise ValueError(
                 f"config cannot be recorded in the journal of output = {str(output)!r}: {error}"
             ) from None
-        path, journal_path = _output_paths(output)
-        journal = _SweepJournal(journal_path, settings)
+        path, journal_path = journaled_output_paths(output)
+        journal = SeaStateJournal(journal_path, settings)
         done = journal.resume()
     grid = [(h, t) for h in hs_values for t in tp_values]
     todo = [point for point in grid if point not in done]
@@ -1040,11 +1069,11 @@ def sweep_sea_states(
     for name, (units, long_name) in _SWEEP_UNITS.items():
         ds[name].attrs.update(units=units, long_name=long_name)
     if output is not None:
-        _write_netcdf(ds, path)
+        write_netcdf_atomically(ds, path)
     return ds
 
 
-def _write_netcdf(ds: xr.Dataset, path: Path) -> None:
+def write_netcdf_atomically(ds: xr.Dataset, path: Path) -> None:
     """Write ``ds`` beside ``path`` and move it into place: never a half-written file."""
     partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
     try:
