@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from wec_gym.envs import resistance_to_action
 from wec_gym.evaluation import Predictor
 
-__all__ = ["BatchPredictor", "Memory", "Predictor", "checked_action"]
+__all__ = ["BatchPredictor", "Memory", "Predictor", "checked_action", "observed_sea_state"]
 
 #: What a controller remembers of one env's episode.
 Memory = TypeVar("Memory")
@@ -48,6 +48,33 @@ def checked_action(name: str, resistance: float, resistance_range: tuple[float, 
             f"got {resistance!r}"
         )
     return resistance_to_action(r, r_min, r_max)
+
+
+def observed_sea_state(
+    observation: NDArray[np.float64], size: int, owner: str
+) -> tuple[float, float]:
+    """``(Hs [m], Tp [s])`` that :class:`~wec_gym.envs.SeaStateObservation` appends.
+
+    Parameters
+    ----------
+    observation : ndarray
+        One observation.
+    size : int
+        Its length with the sea state appended (the env config's layout size + 2).
+    owner : str
+        The controller, for the message.
+
+    Raises
+    ------
+    ValueError
+        If the observation is not ``size`` long (the wrapper is missing).
+    """
+    if observation.shape != (size,):
+        raise ValueError(
+            f"{owner} needs the observation with SeaStateObservation appended: {size} "
+            f"entries for this env config; got {observation.shape[0]}"
+        )
+    return float(observation[-2]), float(observation[-1])
 
 
 class BatchPredictor(ABC, Generic[Memory]):

@@ -31,7 +31,7 @@ from wec_gym.optimize import golden_section_maximum, optimize_load
 from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
 
-from .base import BatchPredictor, checked_action
+from .base import BatchPredictor, checked_action, observed_sea_state
 
 __all__ = [
     "ConstantLoadAgent",
@@ -267,13 +267,8 @@ class SeaStateOracleAgent(BatchPredictor[None]):
 
     def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
         """The optimum's action for the observed sea state."""
-        if observation.shape != (self._size,):
-            raise ValueError(
-                f"SeaStateOracleAgent needs the observation with SeaStateObservation "
-                f"appended: {self._size} entries for this env config; got "
-                f"{observation.shape[0]}"
-            )
-        r = self.optimal_resistance(float(observation[-2]), float(observation[-1]))
+        hs, tp = observed_sea_state(observation, self._size, "SeaStateOracleAgent")
+        r = self.optimal_resistance(hs, tp)
         return checked_action("resistance", r, self.env_config.resistance_range), None
 
 

@@ -64,7 +64,7 @@ from wec_gym.optimize import (
 )
 from wec_gym.physics.checks import require_seeds
 
-from .base import BatchPredictor, checked_action
+from .base import BatchPredictor, checked_action, observed_sea_state
 from .baselines import _env_config, _observed_index
 
 __all__ = [
@@ -542,13 +542,8 @@ class WaveByWaveTableAgent(BatchPredictor[None]):
 
     def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
         """The action of the tuned law for the observed sea state."""
-        if observation.shape != (self._size,):
-            raise ValueError(
-                f"WaveByWaveTableAgent needs the observation with SeaStateObservation "
-                f"appended: {self._size} entries for this env config; got "
-                f"{observation.shape[0]}"
-            )
-        r0, k, phi, omega = self.law(float(observation[-2]), float(observation[-1]))
+        hs, tp = observed_sea_state(observation, self._size, "WaveByWaveTableAgent")
+        r0, k, phi, omega = self.law(hs, tp)
         r = self._law.resistance(observation, omega, r0, k, phi)
         return checked_action("resistance", r, self._law.resistance_range), None
 
