@@ -269,3 +269,21 @@ assert "ray" not in sys.modules, sorted(m for m in sys.modules if m.startswith("
     assert done.returncode == 0, done.stderr[-3000:]
     runs = sorted(p.name for p in (tmp_path / "runs").iterdir())
     assert runs == ["ppo-WaveToWire-v0-seed0", "ppo-WaveToWire-v0-seed1"]
+
+
+def test_a_worker_killed_mid_task_is_retried(ray_address, tmp_path):
+    """Ray's task retries: each job's first attempt kills its worker process."""
+    marker_dir = str(tmp_path)
+
+    def task(job):
+        marker = os.path.join(marker_dir, f"{job[1]}-{job[2]}")
+        if not os.path.exists(marker):
+            with open(marker, "w"):
+                pass
+            os._exit(1)  # the worker dies in the middle of the task
+        return {"Hs": job[1], "Tp": job[2]}
+
+    rows = []
+    distributed.run_sweep_jobs([(None, 0.5, 4.0), (None, 1.0, 5.0)], rows.append, task)
+    assert sorted((row["Hs"], row["Tp"]) for row in rows) == [(0.5, 4.0), (1.0, 5.0)]
+    assert sorted(os.listdir(marker_dir)) == ["0.5-4.0", "1.0-5.0"]  # both first tries died
