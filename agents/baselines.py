@@ -38,6 +38,7 @@ __all__ = [
     "EstimatedSeaStateAgent",
     "EstimatorMemory",
     "OptimalResistanceTable",
+    "SeaStateInterpolator",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
     "tune_switching_agent",
@@ -95,6 +96,37 @@ def _positive(name: str, value: Any) -> float:
     return v
 
 
+class SeaStateInterpolator:
+    """Bilinear interpolation of values over a grid of sea states (Hs [m], Tp [s]).
+
+    Sea states outside the grid take the nearest edge; an axis of one point holds its
+    values along that axis. The tables of :class:`OptimalResistanceTable` and
+    :class:`~agents.wave_by_wave.WaveByWaveTable` interpolate through it.
+
+    Parameters
+    ----------
+    Hs, Tp : ndarray
+        The grid's significant wave heights [m] and peak periods [s], increasing.
+    values : ndarray, shape (len(Hs), len(Tp), ...)
+        The values at the nodes.
+    """
+
+    def __init__(self, Hs: NDArray[np.float64], Tp: NDArray[np.float64], values: NDArray[Any]):
+        hs, tp = np.asarray(Hs, dtype=float), np.asarray(Tp, dtype=float)
+        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
+        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
+        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
+        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
+        self._interp = RegularGridInterpolator((grid_hs, grid_tp), values)
+
+    def __call__(self, Hs: float, Tp: float) -> NDArray[np.float64]:
+        """The interpolated values at one sea state (the nearest edge outside the grid)."""
+        grid = self._interp.grid
+        h = float(np.clip(Hs, grid[0][0], grid[0][-1]))
+        t = float(np.clip(Tp, grid[1][0], grid[1][-1]))
+        return np.asarray(self._interp([[h, t]])[0])
+
+
 @dataclass(frozen=True)
 class OptimalResistanceTable:
     """Optimal constant resistance over a grid of sea states (a sweep's result).
@@ -110,7 +142,7 @@ class OptimalResistanceTable:
     """
 
     dataset: xr.Dataset
-    _interp: RegularGridInterpolator = field(init=False, repr=False, compare=False)
+    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if "R_opt" not in self.dataset or set(self.dataset["R_opt"].dims) != {"Hs", "Tp"}:
@@ -118,13 +150,10 @@ class OptimalResistanceTable:
         r = self.dataset["R_opt"].transpose("Hs", "Tp").values
         if not np.all(np.isfinite(r) & (r > 0)):
             raise ValueError("R_opt must be finite and > 0 everywhere in the table")
-        hs, tp = self.dataset["Hs"].values, self.dataset["Tp"].values
-        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
-        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
-        values = np.log(r)
-        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
-        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
-        object.__setattr__(self, "_interp", RegularGridInterpolator((grid_hs, grid_tp), values))
+        interp = SeaStateInterpolator(
+            self.dataset["Hs"].values, self.dataset["Tp"].values, np.log(r)
+        )
+        object.__setattr__(self, "_interp", interp)
 
     @classmethod
     def from_netcdf(cls, path: str | Path) -> OptimalResistanceTable:
@@ -145,10 +174,7 @@ class OptimalResistanceTable:
 
     def resistance(self, Hs: float, Tp: float) -> float:
         """Optimal constant resistance [ohm] for a sea state (Hs [m], Tp [s])."""
-        grid = self._interp.grid
-        h = float(np.clip(Hs, grid[0][0], grid[0][-1]))
-        t = float(np.clip(Tp, grid[1][0], grid[1][-1]))
-        return float(np.exp(self._interp([[h, t]])[0]))
+        return float(np.exp(self._interp(Hs, Tp)))
 
 
 class ConstantLoadAgent(BatchPredictor[None]):

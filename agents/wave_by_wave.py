@@ -50,7 +50,6 @@ from typing import Any
 import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
-from scipy.interpolate import RegularGridInterpolator
 from scipy.optimize import minimize
 from tqdm.auto import tqdm
 
@@ -65,7 +64,7 @@ from wec_gym.optimize import (
 from wec_gym.physics.checks import require_seeds
 
 from .base import BatchPredictor, checked_action, observed_sea_state
-from .baselines import _env_config, _observed_index
+from .baselines import SeaStateInterpolator, _env_config, _observed_index
 
 __all__ = [
     "DEFAULT_WAVE_BY_WAVE_TABLE",
@@ -441,7 +440,7 @@ class WaveByWaveTable:
     """
 
     dataset: xr.Dataset
-    _interp: RegularGridInterpolator = field(init=False, repr=False, compare=False)
+    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("R0", "k", "phi"):
@@ -452,13 +451,9 @@ class WaveByWaveTable:
             raise ValueError("R0 must be finite and > 0 ohm everywhere in the table")
         if not np.all(np.isfinite(k) & np.isfinite(phi)):
             raise ValueError("k and phi must be finite everywhere in the table")
-        hs, tp = self.dataset["Hs"].values, self.dataset["Tp"].values
-        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
-        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
         values = np.stack([np.log(r0), k * np.cos(phi), k * np.sin(phi)], axis=-1)
-        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
-        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
-        object.__setattr__(self, "_interp", RegularGridInterpolator((grid_hs, grid_tp), values))
+        interp = SeaStateInterpolator(self.dataset["Hs"].values, self.dataset["Tp"].values, values)
+        object.__setattr__(self, "_interp", interp)
 
     @classmethod
     def from_netcdf(cls, path: str | Path) -> WaveByWaveTable:
@@ -482,10 +477,8 @@ class WaveByWaveTable:
 
         ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
         """
-        grid = self._interp.grid
-        h = float(np.clip(_real("Hs", Hs, 0.0, math.inf, "m"), grid[0][0], grid[0][-1]))
-        t = float(np.clip(_real("Tp", Tp, 0.0, math.inf, "s"), grid[1][0], grid[1][-1]))
-        log_r0, b, a = (float(v) for v in self._interp([[h, t]])[0])
+        h, t = _real("Hs", Hs, 0.0, math.inf, "m"), _real("Tp", Tp, 0.0, math.inf, "s")
+        log_r0, b, a = (float(v) for v in self._interp(h, t))
         k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
         return math.exp(log_r0), k, phi
 
