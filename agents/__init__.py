@@ -24,8 +24,8 @@ from .wave_by_wave import (
     WaveByWaveTable,
     WaveByWaveTableAgent,
     tune_wave_by_wave_agent,
-    tune_wave_by_wave_table,
 )
+from .wave_by_wave_table import tune_wave_by_wave_table
 
 __all__ = [
     "BatchPredictor",

@@ -225,8 +225,8 @@ def build_parser() -> argparse.ArgumentParser:
             formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         )
     )
-    from agents.wave_by_wave import TABLE_COMMAND_DESCRIPTION
-    from agents.wave_by_wave import add_arguments as add_table_arguments
+    from agents.wave_by_wave_table import TABLE_COMMAND_DESCRIPTION
+    from agents.wave_by_wave_table import add_arguments as add_table_arguments
 
     add_table_arguments(
         sub.add_parser(
@@ -675,7 +675,7 @@ def _tune(args: argparse.Namespace) -> int:
 
 def _wave_by_wave_table(args: argparse.Namespace) -> int:
     """``wec-gym wave-by-wave-table``: the tuned law over a grid (see :mod:`agents.wave_by_wave`)."""
-    from agents.wave_by_wave import run
+    from agents.wave_by_wave_table import run
 
     return run(args, shlex.join(["wec-gym", *sys.argv[1:]]))
 
