@@ -16,10 +16,19 @@ from typing import Generic, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from wec_gym.envs import resistance_to_action
+from wec_gym.control import require_env_config
+from wec_gym.envs import EnvConfig, resistance_to_action
 from wec_gym.evaluation import Predictor
 
-__all__ = ["BatchPredictor", "Memory", "Predictor", "checked_action", "observed_sea_state"]
+__all__ = [
+    "BatchPredictor",
+    "Memory",
+    "Predictor",
+    "checked_action",
+    "observed_index",
+    "observed_sea_state",
+    "require_env_config",
+]
 
 #: What a controller remembers of one env's episode.
 Memory = TypeVar("Memory")
@@ -48,6 +57,31 @@ def checked_action(name: str, resistance: float, resistance_range: tuple[float, 
             f"got {resistance!r}"
         )
     return resistance_to_action(r, r_min, r_max)
+
+
+def observed_index(env_config: EnvConfig, name: str, owner: str) -> int:
+    """Position in the observation of the newest sample of the signal ``name``.
+
+    Parameters
+    ----------
+    env_config : EnvConfig
+        The env config whose observation layout is read.
+    name : str
+        The observed signal, e.g. ``"velocity"``.
+    owner : str
+        The controller that reads it, for the message.
+
+    Raises
+    ------
+    ValueError
+        If ``env_config.observations`` does not hold ``name``.
+    """
+    if name not in env_config.observations:
+        raise ValueError(
+            f"{owner} reads {name!r} from the observation, but env_config.observations is "
+            f"{env_config.observations}; add {name!r} to the observations"
+        )
+    return env_config.observation_layout.index(name, 0)
 
 
 def observed_sea_state(

@@ -31,7 +31,16 @@ from wec_gym.optimize import golden_section_maximum, optimize_load
 from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
 
-from .base import BatchPredictor, checked_action, observed_sea_state
+from .base import (
+    BatchPredictor,
+    checked_action,
+    observed_index,
+    observed_sea_state,
+    require_env_config,
+)
+
+#: Transitional alias of :func:`~wec_gym.control.require_env_config`.
+_env_config = require_env_config
 
 __all__ = [
     "ConstantLoadAgent",
@@ -46,35 +55,6 @@ __all__ = [
 
 #: File name of the shipped optimal-load table (in ``wec_gym/data``).
 DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
-
-
-def _env_config(env_config: Any, owner: str) -> EnvConfig:
-    """The env config a controller is built for (default ``EnvConfig()``)."""
-    if env_config is None:
-        return EnvConfig()
-    if isinstance(env_config, dict):
-        return EnvConfig.from_dict(env_config)
-    if not isinstance(env_config, EnvConfig):
-        hint = (
-            " (pass env.unwrapped.env_config for an env)"
-            if hasattr(env_config, "unwrapped")
-            else ""
-        )
-        raise TypeError(
-            f"{owner} needs env_config, an EnvConfig or its to_dict(); got "
-            f"{type(env_config).__name__}{hint}"
-        )
-    return env_config
-
-
-def _observed_index(env_config: EnvConfig, name: str, owner: str) -> int:
-    """Position of the newest sample of ``name``, or a ValueError saying it is missing."""
-    if name not in env_config.observations:
-        raise ValueError(
-            f"{owner} reads {name!r} from the observation, but env_config.observations is "
-            f"{env_config.observations}; add {name!r} to the observations"
-        )
-    return env_config.observation_layout.index(name, 0)
 
 
 def _resistance_range(value: Sequence[float]) -> tuple[float, float]:
@@ -199,7 +179,7 @@ class ConstantLoadAgent(BatchPredictor[None]):
         elif isinstance(env_config, (tuple, list)):
             resistance_range = _resistance_range(env_config)
         else:
-            resistance_range = _env_config(env_config, "ConstantLoadAgent").resistance_range
+            resistance_range = require_env_config(env_config, "ConstantLoadAgent").resistance_range
         self.resistance_range = resistance_range
         self.action = checked_action("resistance", resistance, resistance_range)
         self.resistance = float(resistance)
@@ -246,7 +226,7 @@ class SeaStateOracleAgent(BatchPredictor[None]):
         duration: float = 600.0,
         seeds: Sequence[int] = (0,),
     ) -> None:
-        self.env_config = _env_config(env_config, "SeaStateOracleAgent")
+        self.env_config = require_env_config(env_config, "SeaStateOracleAgent")
         if table is not None and not isinstance(table, OptimalResistanceTable):
             raise TypeError(
                 f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
@@ -360,12 +340,12 @@ class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
         spectrum: str = "pierson-moskowitz",
         initial_resistance: float | None = None,
     ) -> None:
-        self.env_config = cfg = _env_config(env_config, "EstimatedSeaStateAgent")
+        self.env_config = cfg = require_env_config(env_config, "EstimatedSeaStateAgent")
         if table is not None and not isinstance(table, OptimalResistanceTable):
             raise TypeError(
                 f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
             )
-        self.eta_index = _observed_index(cfg, "eta", "EstimatedSeaStateAgent")
+        self.eta_index = observed_index(cfg, "eta", "EstimatedSeaStateAgent")
         self.table = OptimalResistanceTable.default() if table is None else table
         self.ctrl_dt = cfg.ctrl_dt
         self.resistance_range = cfg.resistance_range
@@ -436,8 +416,8 @@ class SwitchingLoadAgent(BatchPredictor[float | None]):
         r_decelerating: float,
         env_config: EnvConfig | None = None,
     ) -> None:
-        self.env_config = cfg = _env_config(env_config, "SwitchingLoadAgent")
-        self.velocity_index = _observed_index(cfg, "velocity", "SwitchingLoadAgent")
+        self.env_config = cfg = require_env_config(env_config, "SwitchingLoadAgent")
+        self.velocity_index = observed_index(cfg, "velocity", "SwitchingLoadAgent")
         self._actions = (
             checked_action("r_decelerating", r_decelerating, cfg.resistance_range),
             checked_action("r_accelerating", r_accelerating, cfg.resistance_range),
@@ -491,12 +471,12 @@ def tune_switching_agent(
     """
     if not isinstance(env_config, (EnvConfig, dict)) and callable(env_config):
         env_config = env_config().unwrapped.env_config  # type: ignore[attr-defined]
-    cfg = _env_config(env_config, "tune_switching_agent")
+    cfg = require_env_config(env_config, "tune_switching_agent")
     if isinstance(rounds, bool) or not isinstance(rounds, int) or rounds < 1:
         raise ValueError(f"rounds must be an integer >= 1; got {rounds!r}")
     if not (math.isfinite(tol) and tol > 0.0):
         raise ValueError(f"tol must be a relative tolerance > 0; got {tol!r}")
-    _observed_index(cfg, "velocity", "tune_switching_agent")
+    observed_index(cfg, "velocity", "tune_switching_agent")
     r_min, r_max = cfg.resistance_range
     lo, hi = math.log(r_min), math.log(r_max)
     params = [math.log(math.sqrt(r_min * r_max))] * 2

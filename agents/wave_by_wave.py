@@ -53,10 +53,16 @@ from wec_gym.evaluation import evaluate
 from wec_gym.optimize import (
     golden_section_maximum,
 )
-from wec_gym.physics.checks import require_seeds
+from wec_gym.physics.checks import require_count, require_real, require_seeds
 
-from .base import BatchPredictor, checked_action, observed_sea_state
-from .baselines import SeaStateInterpolator, _env_config, _observed_index
+from .base import (
+    BatchPredictor,
+    checked_action,
+    observed_index,
+    observed_sea_state,
+    require_env_config,
+)
+from .baselines import SeaStateInterpolator
 
 __all__ = [
     "DEFAULT_WAVE_BY_WAVE_TABLE",
@@ -83,17 +89,9 @@ MAX_PHASE_GAIN = 10.0
 
 
 # ---------------------------------------------------------------------------- checks
-def _real(name: str, value: Any, low: float, high: float, unit: str) -> float:
-    """``value`` as a float in ``[low, high]``, else a ValueError naming the parameter."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not (math.isfinite(v) and low <= v <= high):
-        raise ValueError(
-            f"{name} must be a real number in [{low:g}, {high:g}] {unit}; got {value!r}"
-        )
-    return v
+#: Transitional aliases of :func:`wec_gym.physics.checks.require_real` and
+#: :func:`~wec_gym.physics.checks.require_count`.
+_real, _count = require_real, require_count
 
 
 def _frequency(name: str, value: Any) -> float:
@@ -104,14 +102,6 @@ def _frequency(name: str, value: Any) -> float:
     if isinstance(value, bool) or not (math.isfinite(v) and v > 0.0):
         raise ValueError(f"{name} must be a finite angular frequency > 0 rad/s; got {value!r}")
     return v
-
-
-def _count(name: str, value: Any, low: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
-    if value < low:
-        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
-    return int(value)
 
 
 def peak_frequency_of(env_config: EnvConfig) -> float:
@@ -159,8 +149,8 @@ class _PhaseLaw:
     """Where a controller reads ``z`` and ``v``, and the law that maps them to an action."""
 
     def __init__(self, env_config: EnvConfig, owner: str) -> None:
-        self.position_index = _observed_index(env_config, "position", owner)
-        self.velocity_index = _observed_index(env_config, "velocity", owner)
+        self.position_index = observed_index(env_config, "position", owner)
+        self.velocity_index = observed_index(env_config, "velocity", owner)
         self.position_scale = OBSERVABLES["position"].scale
         self.velocity_scale = OBSERVABLES["velocity"].scale
         self.resistance_range = env_config.resistance_range
@@ -212,12 +202,12 @@ class WaveByWaveAgent(BatchPredictor[None]):
         env_config: EnvConfig | None = None,
         peak_frequency: float | None = None,
     ) -> None:
-        self.env_config = cfg = _env_config(env_config, "WaveByWaveAgent")
+        self.env_config = cfg = require_env_config(env_config, "WaveByWaveAgent")
         self._law = _PhaseLaw(cfg, "WaveByWaveAgent")
         checked_action("R0", R0, cfg.resistance_range)
         self.R0 = float(R0)
-        self.k = _real("k", k, -MAX_PHASE_GAIN, MAX_PHASE_GAIN, "[-]")
-        self.phi = _real("phi", phi, -2.0 * math.pi, 2.0 * math.pi, "rad")
+        self.k = require_real("k", k, -MAX_PHASE_GAIN, MAX_PHASE_GAIN, "[-]")
+        self.phi = require_real("phi", phi, -2.0 * math.pi, 2.0 * math.pi, "rad")
         self.peak_frequency = (
             peak_frequency_of(cfg)
             if peak_frequency is None
@@ -297,11 +287,11 @@ def tune_wave_by_wave_agent(
         Every evaluation in order: first those of the constant's search (``k = 0``),
         then the Nelder-Mead trials.
     """
-    cfg = _env_config(env_config, "tune_wave_by_wave_agent")
+    cfg = require_env_config(env_config, "tune_wave_by_wave_agent")
     _PhaseLaw(cfg, "tune_wave_by_wave_agent")
     seeds = require_seeds("seeds", seeds)
-    max_evaluations = _count("max_evaluations", max_evaluations, 4)
-    tol = _real("tol", tol, 1e-6, 0.5, "[-]")
+    max_evaluations = require_count("max_evaluations", max_evaluations, 4)
+    tol = require_real("tol", tol, 1e-6, 0.5, "[-]")
     omega = (
         peak_frequency_of(cfg)
         if peak_frequency is None
@@ -374,12 +364,12 @@ class WaveByWaveFactory:
         self, seeds: Sequence[int] = WAVE_BY_WAVE_TUNING_SEEDS, max_evaluations: int = 100
     ) -> None:
         self.seeds = require_seeds("seeds", seeds)
-        self.max_evaluations = _count("max_evaluations", max_evaluations, 4)
+        self.max_evaluations = require_count("max_evaluations", max_evaluations, 4)
         self.tuned: dict[str, tuple[float, float, float]] = {}
 
     def __call__(self, env_config: EnvConfig) -> WaveByWaveAgent:
         """The tuned law for ``env_config``."""
-        cfg = _env_config(env_config, "WaveByWaveFactory")
+        cfg = require_env_config(env_config, "WaveByWaveFactory")
         _PhaseLaw(cfg, "WaveByWaveFactory")
         peak_frequency_of(cfg)
         key = _tuning_key(cfg)
@@ -449,7 +439,10 @@ class WaveByWaveTable:
 
         ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
         """
-        h, t = _real("Hs", Hs, 0.0, math.inf, "m"), _real("Tp", Tp, 0.0, math.inf, "s")
+        h, t = (
+            require_real("Hs", Hs, 0.0, math.inf, "m"),
+            require_real("Tp", Tp, 0.0, math.inf, "s"),
+        )
         log_r0, b, a = (float(v) for v in self._interp(h, t))
         k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
         return math.exp(log_r0), k, phi
@@ -478,7 +471,7 @@ class WaveByWaveTableAgent(BatchPredictor[None]):
     def __init__(
         self, env_config: EnvConfig | None = None, table: WaveByWaveTable | None = None
     ) -> None:
-        self.env_config = cfg = _env_config(env_config, "WaveByWaveTableAgent")
+        self.env_config = cfg = require_env_config(env_config, "WaveByWaveTableAgent")
         self._law = _PhaseLaw(cfg, "WaveByWaveTableAgent")
         if table is not None and not isinstance(table, WaveByWaveTable):
             raise TypeError(f"table must be a WaveByWaveTable or None; got {type(table).__name__}")

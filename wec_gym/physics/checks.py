@@ -16,9 +16,11 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "require_count",
     "require_in_range",
     "require_integer",
     "require_number",
+    "require_real",
     "require_seed",
     "require_seeds",
     "require_time_step",
@@ -121,6 +123,67 @@ def require_integer(name: str, value: Any, low: int, high: int | None = None) ->
     if number < low or (high is not None and number > high):
         raise ValueError(f"{name} must be an integer {span}; got {value!r}")
     return number
+
+
+def require_real(name: str, value: Any, low: float, high: float, unit: str) -> float:
+    """``value`` as a float in ``[low, high]``; ValueError naming the parameter otherwise.
+
+    Anything that is not a finite real number in the closed range, a bool or a string
+    included, raises ``ValueError`` (a controller's or tuner's setting, where the house
+    rule's ``TypeError`` of :func:`require_in_range` would change established messages).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : float
+        The value to check; NaN and infinities are rejected.
+    low, high : float
+        Inclusive range, in the parameter's unit.
+    unit : str
+        Unit for the message as it is written there, e.g. ``"m"``, ``"rad"`` or ``"[-]"``.
+
+    Returns
+    -------
+    float
+        The checked value.
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not (math.isfinite(v) and low <= v <= high):
+        raise ValueError(
+            f"{name} must be a real number in [{low:g}, {high:g}] {unit}; got {value!r}"
+        )
+    return v
+
+
+def require_count(name: str, value: Any, low: int) -> int:
+    """``value`` as an int ``>= low``; ValueError naming the parameter otherwise.
+
+    Floats (even whole ones such as ``10.0``) and bools are refused with ``ValueError``,
+    as is a value below ``low`` (a count of evaluations, episodes, rounds, ...).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : int
+        The value to check (``int`` or a NumPy integer).
+    low : int
+        Smallest allowed value.
+
+    Returns
+    -------
+    int
+        The checked value.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    if value < low:
+        raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    return int(value)
 
 
 def require_seed(name: str, seed: Any) -> Any:
