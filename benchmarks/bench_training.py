@@ -18,7 +18,7 @@ import time
 import gymnasium as gym
 
 import wec_gym  # noqa: F401  (registers the env)
-from training.train import _policy_kwargs, load_hyperparams
+from training.train import load_hyperparams, parse_policy_kwargs
 
 OBSERVATIONS = ("eta", "velocity", "dc_voltage", "position", "resistance")
 
@@ -50,7 +50,7 @@ def measure(algo: str, steps: int) -> tuple[float, float]:
     for key in ("n_timesteps", "policy", "normalize"):
         hp.pop(key)
     n_envs = hp.pop("n_envs")
-    hp["policy_kwargs"] = _policy_kwargs(hp["policy_kwargs"])
+    hp["policy_kwargs"] = parse_policy_kwargs(hp["policy_kwargs"])
     venv = make_vec_env(
         "wec_gym/WaveToWire-v0", n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv,
         env_kwargs={"ctrl_dt": 0.5, "observations": OBSERVATIONS}, wrapper_class=Timed,

@@ -153,11 +153,15 @@ def test_bem_writes_a_dataset_hydro_data_reads(tmp_path, capsys):
     np.testing.assert_allclose(data.added_mass, shipped.added_mass_at(data.omega), rtol=0.03)
 
 
-def test_python_m_bem_is_the_bem_command():
+def test_python_m_wec_gym_is_the_command():
     import subprocess
     import sys
 
-    done = subprocess.run([sys.executable, "-m", "wec_gym.physics.bem", "--help"],
+    done = subprocess.run([sys.executable, "-m", "wec_gym", "bem", "--help"],
                           capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert "--omega-step" in done.stdout
+    done = subprocess.run([sys.executable, "-m", "wec_gym", "simulate", "--duration", "-5"],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 2
+    assert "argument --duration: must be a finite number > 0" in done.stderr

@@ -13,9 +13,8 @@ import pytest
 import xarray as xr
 
 import wec_gym as wg
-from wec_gym import distributed
 from wec_gym.cli import main
-from wec_gym.optimize import sweep_sea_states
+from wec_gym.sweeps import SeaStateJob, ray_tasks, sweep_sea_states
 
 #: The 2 x 2 grid of tests/test_sweep_journal.py, shorter: about 0.3 s per sea state.
 SWEEP = dict(
@@ -43,8 +42,8 @@ INSTALL = 'pip install "wec-gym[distributed]"'
 DRIVER_SCRIPT = """
 import json, sys
 import wec_gym as wg
-from wec_gym.distributed import init_ray
-from wec_gym.optimize import sweep_sea_states
+from wec_gym.ray_cluster import init_ray
+from wec_gym.sweeps import sweep_sea_states
 init_ray(sys.argv[1])
 sweep_sea_states(wg.WECConfig.paper(), output=sys.argv[2], backend="ray",
                  **json.loads(sys.argv[3]))
@@ -126,13 +125,13 @@ def test_a_killed_driver_resumes_without_recomputing(
     assert 2 <= len(kept) < N_STATES and not out.exists()
 
     computed = []
-    run_sweep_jobs = distributed.run_sweep_jobs
+    run_sweep_jobs = ray_tasks.run_sweep_jobs
 
     def counting(jobs, *args, **kwargs):
-        computed.extend((job[1], job[2]) for job in jobs)
+        computed.extend(job.sea_state for job in jobs)
         return run_sweep_jobs(jobs, *args, **kwargs)
 
-    monkeypatch.setattr(distributed, "run_sweep_jobs", counting)
+    monkeypatch.setattr(ray_tasks, "run_sweep_jobs", counting)
     ds = sweep_sea_states(wg.WECConfig.paper(), output=out, backend="ray", **SWEEP)
     rows = rows_of(journal)
     assert rows[: len(kept)] == kept  # the first rows untouched
@@ -169,7 +168,7 @@ def test_train_on_ray_writes_a_complete_run_directory_per_seed(ray_address, tmp_
 
 def test_a_failed_trial_resumes_from_its_tune_checkpoint(tmp_path):
     """A new attempt of a trial gets Tune's checkpoint back into its run directory."""
-    from training.distributed import _restore
+    from training.ray_runs import _restore
 
     saved = tmp_path / "checkpoint"
     saved.mkdir()
@@ -276,14 +275,20 @@ def test_a_worker_killed_mid_task_is_retried(ray_address, tmp_path):
     marker_dir = str(tmp_path)
 
     def task(job):
-        marker = os.path.join(marker_dir, f"{job[1]}-{job[2]}")
+        marker = os.path.join(marker_dir, f"{job.Hs}-{job.Tp}")
         if not os.path.exists(marker):
             with open(marker, "w"):
                 pass
             os._exit(1)  # the worker dies in the middle of the task
-        return {"Hs": job[1], "Tp": job[2]}
+        return {"Hs": job.Hs, "Tp": job.Tp}
 
+    settings = dict(spectrum="pierson-moskowitz", seeds=(0,), duration=40.0,
+                    bounds=(0.5, 20.0), tol=0.2, dt=1e-3)  # fmt: skip
+    jobs = [
+        SeaStateJob(wg.WECConfig.paper(), hs, tp, **settings)
+        for hs, tp in [(0.5, 4.0), (1.0, 5.0)]
+    ]
     rows = []
-    distributed.run_sweep_jobs([(None, 0.5, 4.0), (None, 1.0, 5.0)], rows.append, task)
+    ray_tasks.run_sweep_jobs(jobs, rows.append, task)
     assert sorted((row["Hs"], row["Tp"]) for row in rows) == [(0.5, 4.0), (1.0, 5.0)]
     assert sorted(os.listdir(marker_dir)) == ["0.5-4.0", "1.0-5.0"]  # both first tries died

@@ -114,7 +114,7 @@ def test_the_zoo_hyperparameter_file_trains_through_rl_zoo3(tmp_path):
 
 def test_full_benchmark_retrains_a_policy_from_its_recorded_command(tmp_path):
     """wec-gym benchmark --full remakes a shipped policy with the command in its config."""
-    from training.benchmark_cli import _retrain
+    from training.benchmark_cli import retrain_policies
 
     command = (
         "wec-gym train --algo ppo --timesteps 128 --set n_envs=2 n_steps=64 batch_size=64 "
@@ -124,7 +124,7 @@ def test_full_benchmark_retrains_a_policy_from_its_recorded_command(tmp_path):
     shipped = tmp_path / "shipped" / "tiny"
     shipped.mkdir(parents=True)
     (shipped / "config.json").write_text(json.dumps({"command": command}))
-    (run,) = _retrain([shipped], tmp_path / "runs", progress=False)
+    (run,) = retrain_policies([shipped], tmp_path / "runs", progress=False)
     assert run == tmp_path / "runs" / "tiny"
     config = json.loads((run / "config.json").read_text())
     assert config["command"] == command and config["total_timesteps"] == 128

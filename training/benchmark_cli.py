@@ -18,7 +18,11 @@ import time
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["add_arguments", "run", "shipped_policy_dirs"]
+from wec_gym.cli import build_parser
+
+from .cli import train_from_args
+
+__all__ = ["add_arguments", "retrain_policies", "run", "shipped_policy_dirs"]
 
 
 def shipped_policy_dirs() -> list[Path]:
@@ -61,12 +65,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bars")
 
 
-def _retrain(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
-    """Train each policy again from scratch with the command its config records."""
-    from wec_gym.cli import build_parser
+def retrain_policies(policy_dirs: list[Path], runs: Path, progress: bool) -> list[Path]:
+    """Train each policy again from scratch with the command its config records.
 
-    from .cli import train_from_args
-
+    The recorded command, ``wec-gym train ...``, is parsed by the ``wec-gym`` parser, so
+    it is read exactly as the command line would read it; each run goes to
+    ``runs/<policy name>`` (resumed if a checkpoint is there).
+    """
     out = []
     for policy in policy_dirs:
         config = json.loads((policy / "config.json").read_text())
@@ -107,7 +112,9 @@ def run(args: argparse.Namespace) -> int:
         output.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     if full and not args.skip_training:
-        policy_dirs = _retrain(policy_dirs, Path("runs") / "benchmark", not args.no_progress)
+        policy_dirs = retrain_policies(
+            policy_dirs, Path("runs") / "benchmark", not args.no_progress
+        )
     policies = [load_policy(path, name=path.name) for path in policy_dirs]
     switching = args.switching or ("tuned" if full else "fixed")
     preview = None if args.no_ceiling else (PREVIEW_SETTINGS if full else QUICK_PREVIEW_SETTINGS)

@@ -1,5 +1,5 @@
 """``wec-gym train`` and ``wec-gym tune``: the command lines of :func:`training.train.train`
-and :func:`training.distributed.tune_hyperparameters`.
+and :func:`training.ray_runs.tune_hyperparameters`.
 
 ``wec-gym train`` makes one run per algorithm, hyperparameter file and seed given
 (``--algo ppo sac -conf a.yml b.yml --seeds 0-7``), one after the other, or at once as
@@ -321,7 +321,7 @@ def _run_on_ray(args: argparse.Namespace, specs: list[dict[str, Any]]) -> int:
     """``wec-gym train --ray ADDRESS``: every run a Ray Tune trial."""
     from wec_gym.distributed import check_address, init_ray, require_ray
 
-    from .distributed import train_on_ray
+    from .ray_runs import train_on_ray
     from .train import parse_overrides
 
     check_address(args.ray)
@@ -369,7 +369,7 @@ def run_tune(args: argparse.Namespace) -> int:
     """Run ``wec-gym tune``; returns the exit status."""
     from wec_gym.distributed import check_address, init_ray, require_ray
 
-    from .distributed import tune_hyperparameters
+    from .ray_runs import tune_hyperparameters
     from .train import parse_overrides
 
     check_address(args.ray)

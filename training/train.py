@@ -44,6 +44,7 @@ __all__ = [
     "export_policy",
     "load_hyperparams",
     "parse_overrides",
+    "parse_policy_kwargs",
     "train",
 ]
 
@@ -113,7 +114,7 @@ def _algorithm_class(algo: str) -> Any:
     return RecurrentPPO
 
 
-def _policy_kwargs(value: Any) -> dict[str, Any]:
+def parse_policy_kwargs(value: Any) -> dict[str, Any]:
     """rl-baselines3-zoo writes policy_kwargs as a ``dict(...)`` string."""
     if value is None:
         return {}
@@ -317,7 +318,7 @@ def train(
         ``on_evaluation(row, checkpoint_dir)``, called after each held-out evaluation
         with its learning-curve row (``timesteps``, ``mean_load_power`` [W], ...) once the
         checkpoint of that moment is written to ``checkpoint_dir``; Ray Tune trials
-        report and checkpoint through it (:mod:`training.distributed`).
+        report and checkpoint through it (:mod:`training.ray_runs`).
 
     Returns
     -------
@@ -344,7 +345,7 @@ def train(
     for key in ("frame_stack", "env_wrapper"):
         if hp.pop(key, None) is not None:
             raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
-    hp["policy_kwargs"] = _policy_kwargs(hp.get("policy_kwargs"))
+    hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
     spec = gym.spec(env_id)
     env_kwargs = _env_objects(env_kwargs or {})
     env_config = EnvConfig(**{**(spec.kwargs or {}), **env_kwargs})

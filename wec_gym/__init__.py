@@ -27,8 +27,7 @@ from .physics import (
     WECConfig,
     simulate,
 )
-
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = [
     "ACResistiveLoad",

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import datetime
 import math
-import sys
 import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -685,9 +684,3 @@ def cylinder_hydro_data(
         diameter=diameter, draft=draft, water_depth=water_depth, **options
     )
     return HydroData.from_xarray(ds)
-
-
-if __name__ == "__main__":  # ``python -m wec_gym.physics.bem`` is ``wec-gym bem``
-    from wec_gym.cli import main
-
-    sys.exit(main(["bem", *sys.argv[1:]]))
