@@ -25,10 +25,10 @@ import xarray as xr
 from numpy.typing import NDArray
 from scipy.interpolate import RegularGridInterpolator
 
+from wec_gym.control import ConstantResistance
 from wec_gym.envs import EnvConfig, RegularSea, SeaState, SeaStateDistribution, WaveToWireEnv
 from wec_gym.evaluation import evaluate
 from wec_gym.optimize import golden_section_maximum, optimize_load
-from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
 
 from .base import (
@@ -55,18 +55,6 @@ __all__ = [
 
 #: File name of the shipped optimal-load table (in ``wec_gym/data``).
 DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
-
-
-def _resistance_range(value: Sequence[float]) -> tuple[float, float]:
-    try:
-        r_min, r_max = (float(r) for r in value)
-    except (TypeError, ValueError):
-        r_min = r_max = math.nan
-    if not (math.isfinite(r_min) and math.isfinite(r_max) and 0.0 < r_min < r_max):
-        raise ValueError(
-            f"resistance_range must be (R_min, R_max) with 0 < R_min < R_max [ohm]; got {value!r}"
-        )
-    return r_min, r_max
 
 
 def _positive(name: str, value: Any) -> float:
@@ -157,8 +145,10 @@ class OptimalResistanceTable:
         return float(np.exp(self._interp(Hs, Tp)))
 
 
-class ConstantLoadAgent(BatchPredictor[None]):
+class ConstantLoadAgent(ConstantResistance):
     """Holds one resistance: the seed study's passive operating mode.
+
+    :class:`wec_gym.control.ConstantResistance` under the name of the baselines.
 
     Parameters
     ----------
@@ -168,29 +158,6 @@ class ConstantLoadAgent(BatchPredictor[None]):
         The env (its ``resistance_range`` is used) or its ``(R_min, R_max)`` [ohm];
         default :data:`~wec_gym.physics.constants.DEFAULT_RESISTANCE_RANGE`.
     """
-
-    def __init__(
-        self,
-        resistance: float,
-        env_config: EnvConfig | tuple[float, float] | None = None,
-    ) -> None:
-        if env_config is None:
-            resistance_range = DEFAULT_RESISTANCE_RANGE
-        elif isinstance(env_config, (tuple, list)):
-            resistance_range = _resistance_range(env_config)
-        else:
-            resistance_range = require_env_config(env_config, "ConstantLoadAgent").resistance_range
-        self.resistance_range = resistance_range
-        self.action = checked_action("resistance", resistance, resistance_range)
-        self.resistance = float(resistance)
-
-    def initial_memory(self) -> None:
-        """No memory."""
-        return None
-
-    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
-        """The constant action."""
-        return self.action, None
 
 
 class SeaStateOracleAgent(BatchPredictor[None]):

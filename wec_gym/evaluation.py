@@ -1,7 +1,8 @@
-"""The controller protocol and the one episode loop that evaluates every controller.
+"""The one episode loop that evaluates every controller.
 
 A controller is anything with stable-baselines3's ``predict`` signature
-(:class:`Predictor`): the baselines of :mod:`agents`, a trained SB3 model, a recurrent
+(:class:`~wec_gym.control.Predictor`, defined in :mod:`wec_gym.control` and re-exported
+here): the baselines of :mod:`agents`, a trained SB3 model, a recurrent
 policy. :func:`evaluate` runs it on full episodes of the environment, one per wave
 seed, and returns per-seed figures (:class:`EvaluationResult`). The same seeds give the
 same waves to every controller (common random numbers), so that differences between
@@ -19,12 +20,13 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import partial
-from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from .control import Predictor
 from .envs.config import EnvConfig
 from .envs.wave_to_wire import WaveToWireEnv
 from .envs.wrappers import SeaStateObservation
@@ -37,61 +39,6 @@ __all__ = ["EvaluationResult", "Predictor", "evaluate", "observes_sea_state", "w
 
 #: Vector envs of stable-baselines3 that :func:`evaluate` can run sub-envs in.
 VEC_ENVS = ("dummy", "subproc")
-
-
-@runtime_checkable
-class Predictor(Protocol):
-    """A controller of the load resistance: stable-baselines3's ``predict`` signature.
-
-    Every controller of this package, and every trained stable-baselines3 model, is a
-    ``Predictor``; :func:`evaluate`, the benchmarks and
-    ``stable_baselines3.common.evaluation.evaluate_policy`` treat them alike.
-
-    A controller may also set the attribute ``observes_sea_state = True``: it then gets
-    the observation with :class:`~wec_gym.envs.SeaStateObservation` appended (the
-    episode's true ``[Hs [m], Tp [s]]`` as its last two entries). Without the attribute
-    it is taken to be ``False``.
-
-    A reference controller that is told more than any sensor could (the future wave, the
-    plant's state) sets ``env_wrapper``: a picklable callable ``env -> env`` that wraps
-    each env it runs in (the plant itself, before the episode bookkeeping), so that the
-    privileged information arrives in the observation, also in a vector env of
-    subprocesses (:func:`wrap_for`).
-    """
-
-    def predict(
-        self,
-        observation: NDArray[np.float32],
-        state: Any = None,
-        episode_start: NDArray[np.bool_] | None = None,
-        deterministic: bool = True,
-    ) -> tuple[NDArray[np.float32], Any]:
-        """Actions for one observation or a batch of them.
-
-        Parameters
-        ----------
-        observation : ndarray of float32
-            One observation, shape ``(n_obs,)``, or a batch, shape ``(n_envs, n_obs)``,
-            laid out as ``EnvConfig.observation_layout`` says (scaled signals).
-        state : object, optional
-            What the previous call returned as its ``state`` (the controller's memory of
-            each env, e.g. an RNN's hidden state); ``None`` at the first call.
-        episode_start : ndarray of bool, optional
-            Shape ``(n_envs,)``: ``True`` where the observation is the first of an
-            episode, so that the controller forgets that env's memory.
-        deterministic : bool
-            Whether a stochastic policy returns its mode instead of a sample.
-
-        Returns
-        -------
-        action : ndarray of float32
-            Shape ``(1,)`` for one observation, ``(n_envs, 1)`` for a batch: the load
-            resistance on the env's log scale, ``R = R_min (R_max / R_min)^((a + 1) / 2)``,
-            in [-1, 1] [-].
-        state : object
-            The memory to pass to the next call.
-        """
-        ...
 
 
 def observes_sea_state(controller: object) -> bool:

@@ -63,3 +63,104 @@ def plot_time_series(result: SimulationResult, path: str | Path, title: str = ""
     path = Path(path)
     fig.savefig(path, dpi=110)
     return path
+
+
+if TYPE_CHECKING:
+    from .benchmark.results import BenchmarkResult
+
+
+def plot_ratio_to_oracle(result: BenchmarkResult, path: str | Path) -> Path:
+    """Bars of the ratio to the oracle per sea state and controller; saved as PNG.
+
+    One group of bars per sea state, one bar per controller (mean over the seeds, the
+    standard deviation over the seeds as error bar), the oracle's 1 dashed; the axis is
+    zoomed on the bars' tops. Drawn on its own Agg canvas: the user's matplotlib backend
+    and pyplot state are left alone.
+
+    Parameters
+    ----------
+    result : BenchmarkResult
+        A benchmark run (:func:`wec_gym.benchmark.run_benchmark`).
+    path : str or Path
+        Output PNG file.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    path = Path(path)
+    seas = result.sea_state_names
+    names = result.controller_names
+    width = 0.8 / len(names)
+    fig = Figure(figsize=(max(7.0, 1.3 * len(seas) + 3.0), 4.5), layout="constrained")
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    x = np.arange(len(seas))
+    everything = [result.row(sea, name).summary() for sea in seas for name in names]
+    for k, name in enumerate(names):
+        summaries = [result.row(sea, name).summary() for sea in seas]
+        ax.bar(
+            x + (k - (len(names) - 1) / 2) * width,
+            [s["ratio_to_oracle"] for s in summaries],
+            width,
+            yerr=[s["ratio_std"] for s in summaries],
+            capsize=2,
+            label=name,
+        )
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    # the differences that matter are a few per cent: zoom on the bars' tops
+    low = min(s["ratio_to_oracle"] - s["ratio_std"] for s in everything)
+    high = max(s["ratio_to_oracle"] + s["ratio_std"] for s in everything)
+    span = max(high - low, 0.01)
+    ax.set_ylim(max(0.0, low - 0.15 * span), high + 0.35 * span)
+    ax.set_xticks(x, seas, rotation=20, ha="right")
+    ax.set_ylabel("load power / oracle's, same seed [-]")
+    ax.set_title(f"Suite {result.suite.name!r}: ratio to the golden-section oracle (mean ± std)")
+    ax.legend(fontsize=7, ncols=3, loc="upper center")
+    canvas.print_png(str(path))
+    return path
+
+
+def plot_benchmark_traces(result: BenchmarkResult, path: str | Path) -> Path:
+    """Resistance [ohm], heave velocity [m/s] and load power [kW] of the recorded traces.
+
+    One panel each against time [s], one line per trace of ``result.traces`` (at least
+    one); saved as PNG. Drawn on its own Agg canvas: the user's matplotlib backend and
+    pyplot state are left alone.
+
+    Parameters
+    ----------
+    result : BenchmarkResult
+        A benchmark run with traces (:func:`wec_gym.benchmark.run_benchmark`).
+    path : str or Path
+        Output PNG file.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    path = Path(path)
+    fig = Figure(figsize=(8, 7), layout="constrained")
+    canvas = FigureCanvasAgg(fig)
+    axes = fig.subplots(3, 1, sharex=True)
+    for trace in result.traces:
+        axes[0].step(trace.time, trace.resistance, where="pre", label=trace.controller)
+        axes[1].plot(trace.time, trace.velocity, label=trace.controller)
+        axes[2].plot(trace.time, trace.load_power / 1e3, label=trace.controller)
+    axes[0].set_ylabel("resistance R [Ω]")
+    axes[1].set_ylabel("heave velocity [m/s]")
+    axes[2].set_ylabel("load power [kW]")
+    axes[2].set_xlabel("time [s]")
+    axes[0].legend(fontsize=8)
+    first = result.traces[0]
+    axes[0].set_title(f"{first.sea_state}, seed {first.seed}")
+    canvas.print_png(str(path))
+    return path

@@ -1,0 +1,92 @@
+"""The benchmark: every controller against the golden-section optimum, on fixed seas and seeds.
+
+A :class:`BenchmarkSuite` fixes the sea states, the held-out evaluation seeds and the
+episode settings; :data:`SUITES` holds the two standard ones (``"quick"`` and
+``"full"``). :func:`run_benchmark` scores controllers (anything with stable-baselines3's
+``predict``, or a factory that builds one for an env config) on every sea state of a
+suite with :func:`wec_gym.evaluation.evaluate`, so that every controller meets the same
+wave realisations (common random numbers), and adds two reference rows per sea state:
+
+``"oracle"``
+    The seed study's method: the best constant resistance found by golden-section search
+    (:func:`wec_gym.optimize.optimize_load`) on other realisations of the sea state
+    (``BenchmarkSuite.oracle_seeds``), then held on the evaluation episodes. Every
+    controller's load power is divided by the oracle's on the same seed; the oracle's
+    ratio is exactly 1.
+``"tuned-constant"``
+    The best constant for the evaluation episodes themselves, found by the same
+    golden-section search on their mean load power: no constant can do better on these
+    waves, so its margin over the oracle shows how much of a "win" over the oracle a
+    constant load could already explain.
+
+A controller of the run may be named its *ceiling* (``run_benchmark(..., ceiling=name)``): a
+non-causal reference such as the clairvoyant preview of :mod:`agents.preview`. Every
+row then also reads as the share of the gap between the oracle and the ceiling that it
+closes (:meth:`BenchmarkResult.gap_closed`). On regular waves the report adds the linear
+frequency-domain yardstick of the buoy: the mechanical power of the best passive linear
+damper and of complex-conjugate control (:func:`wec_gym.physics.regular_wave_bounds`).
+
+:func:`write_report` writes the result as Markdown (tables and a summary written from
+the numbers), JSON, CSV and PNG figures. This module imports neither torch nor
+stable-baselines3 (the vector envs of the latter only when ``n_envs > 1``) nor the
+controllers of :mod:`agents`, which sit above it.
+
+The package holds one job per module: :mod:`~wec_gym.benchmark.suites` (sea states,
+seeds, episode settings), :mod:`~wec_gym.benchmark.references` (the oracle, the tuned
+constant, the yardstick), :mod:`~wec_gym.benchmark.runner` (the run),
+:mod:`~wec_gym.benchmark.results` (rows, traces, table, JSON, CSV) and
+:mod:`~wec_gym.benchmark.report` (Markdown; the figures are in :mod:`wec_gym.plotting`).
+``run`` is the former name of :func:`run_benchmark`, kept for one release.
+"""
+
+from .references import (
+    ORACLE,
+    REFERENCES,
+    TUNED_CONSTANT,
+    BestConstantResistance,
+    ReferenceLoads,
+    best_constant_resistance,
+    reference_loads,
+    yardstick,
+)
+from .report import write_report
+from .results import BenchmarkResult, BenchmarkRow, Trace
+from .runner import TRACE_START, TRACE_WINDOW, run_benchmark
+from .suites import (
+    FULL,
+    QUICK,
+    SUITES,
+    TRAINING_SEEDS,
+    BenchmarkSeaState,
+    BenchmarkSuite,
+    resolve_suite,
+)
+
+#: The former name of :func:`run_benchmark`, kept for one release.
+run = run_benchmark
+
+__all__ = [
+    "FULL",
+    "ORACLE",
+    "QUICK",
+    "REFERENCES",
+    "SUITES",
+    "TRACE_START",
+    "TRACE_WINDOW",
+    "TRAINING_SEEDS",
+    "TUNED_CONSTANT",
+    "BenchmarkResult",
+    "BenchmarkRow",
+    "BenchmarkSeaState",
+    "BenchmarkSuite",
+    "BestConstantResistance",
+    "ReferenceLoads",
+    "Trace",
+    "best_constant_resistance",
+    "reference_loads",
+    "resolve_suite",
+    "run",
+    "run_benchmark",
+    "write_report",
+    "yardstick",
+]

@@ -1,0 +1,263 @@
+"""The benchmark's report: Markdown with tables and a summary written from the numbers.
+
+:func:`write_report` writes a :class:`~wec_gym.benchmark.BenchmarkResult` as
+``benchmark.md``, ``benchmark.json``, ``benchmark.csv`` and the PNG figures of
+:mod:`wec_gym.plotting`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..plotting import plot_benchmark_traces, plot_ratio_to_oracle
+from .references import REFERENCES, TUNED_CONSTANT, yardstick
+from .results import BenchmarkResult
+from .suites import BenchmarkSeaState
+
+__all__ = ["write_report"]
+
+
+def _percent(x: float) -> str:
+    return f"{100.0 * x:+.2f} %"
+
+
+def _summary_lines(result: BenchmarkResult) -> list[str]:
+    """The report's summary, written from the numbers."""
+    lines: list[str] = []
+    n = len(result.suite.seeds)
+    names = [c for c in result.controller_names if c not in REFERENCES and c != result.ceiling]
+    for sea in result.suite.sea_states:
+        tuned = result.row(sea.name, TUNED_CONSTANT).summary()
+        parts = [
+            f"- **{sea.name}** ({sea.label()}): the best constant for these very episodes "
+            f"gives {_percent(tuned['ratio_to_oracle'] - 1.0)} over the oracle (seed spread "
+            f"{100 * tuned['ratio_std']:.2f} %)"
+            + (", below it only by the search's tolerance" if tuned["ratio_to_oracle"] < 1 else "")
+        ]
+        winners, losers = [], []
+        for name in names:
+            row = result.row(sea.name, name)
+            s = row.summary()
+            above = int(np.sum(row.ratio > 1.0))
+            margin = s["ratio_to_oracle"] - 1.0
+            # a gain smaller than two standard errors of the seed mean is not a clear win
+            clear = margin > 2.0 * s["ratio_std"] / math.sqrt(n) if n > 1 else margin > 0.0
+            gap = result.gap_closed(sea.name, name)
+            text = (
+                f"{name} {_percent(margin)} (std {100 * s['ratio_std']:.2f} % over {n} seeds, "
+                f"above the oracle on {above} of {n}"
+                + ("" if math.isnan(gap) else f"; {100 * gap:.0f} % of the gap to the ceiling")
+                + ")"
+            )
+            if margin > 0.0:
+                winners.append(text + ("" if clear else ", within the seed spread"))
+            else:
+                losers.append(text)
+        if winners:
+            parts.append("; beat the oracle: " + "; ".join(winners))
+        else:
+            parts.append("; no controller beat the oracle")
+        if losers:
+            parts.append("; below it: " + "; ".join(losers))
+        if result.ceiling is not None:
+            top = result.row(sea.name, result.ceiling).summary()
+            parts.append(
+                f"; the ceiling, {result.ceiling}, reaches {_percent(top['ratio_to_oracle'] - 1)}"
+            )
+        lines.append("".join(parts) + ".")
+    best = result.best_controller()
+    if best is not None:
+        ratio = result.mean_ratio(best)
+        beaten = sum(
+            result.row(sea, best).summary()["ratio_to_oracle"] > 1.0
+            for sea in result.sea_state_names
+        )
+        lines.insert(
+            0,
+            f"Best controller by the mean ratio to the oracle over the "
+            f"{len(result.sea_state_names)} sea states: **{best}**, {ratio:.4f} "
+            f"({_percent(ratio - 1.0)}); it is above the oracle on {beaten} of "
+            f"{len(result.sea_state_names)} sea states.\n",
+        )
+    return lines
+
+
+def _ceiling_lines(result: BenchmarkResult) -> list[str]:
+    name = result.ceiling
+    return [
+        f"Ceiling: **{name}** is a non-causal reference that no device can run: it knows "
+        "the whole future wave and the plant's exact state, and at every control interval "
+        "applies the first resistance of the best plan it finds by looking ahead on copies "
+        "of the plant (`agents.preview`; `docs/preview_convergence.md` shows how its "
+        "figure converges in horizon, candidate grid, sweeps and look-ahead step). "
+        "**gap closed** is the share of the gap between the oracle and this "
+        "ceiling that a row closes, `(r - 1) / (r_ceiling - 1)` with `r` the mean ratio to "
+        "the oracle: 0 at the oracle, 1 at the ceiling. The ceiling is not a proof of "
+        "optimality: a better plan may exist beyond its horizon, grid and sweeps.",
+        "",
+    ]
+
+
+def _yardstick_lines(result: BenchmarkResult, sea: BenchmarkSeaState) -> list[str]:
+    bounds = yardstick(result.suite, sea)
+    if bounds is None:
+        return []
+    lines = [
+        "",
+        "Linear frequency-domain yardstick of this buoy in this wave (from the shipped "
+        f"hydrodynamics): the best passive linear damper (c = {bounds.optimal_damping:.4g} "
+        f"N s/m) absorbs **{bounds.passive_damper / 1e3:.3f} kW**; complex-conjugate "
+        f"control, which needs a reactive PTO, {bounds.complex_conjugate / 1e3:.3f} kW. "
+        "Each controller's mechanical power (PTO work per second) beside them:",
+        "",
+        "| controller | P_mech [kW] | / passive damper bound [-] | / complex-conjugate bound [-] |",
+        "|---|---|---|---|",
+    ]
+    for name in result.controller_names:
+        p = result.row(sea.name, name).summary()["mean_mechanical_power_kw"] * 1e3
+        lines.append(
+            f"| {name} | {p / 1e3:.3f} | {p / bounds.passive_damper:.3f} | "
+            f"{p / bounds.complex_conjugate:.3f} |"
+        )
+    return lines
+
+
+def _markdown_table(result: BenchmarkResult, sea: str) -> list[str]:
+    columns = result.columns()
+    headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
+    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    for name in result.controller_names:
+        s = result.figures(sea, name)
+        cells = [name] + [fmt.format(s[key]) for key, _, _, fmt in columns]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def write_report(
+    result: BenchmarkResult, output_dir: str | Path, *, reading: str | None = None
+) -> dict[str, Path]:
+    """Write the benchmark report: Markdown, JSON, CSV and PNG figures.
+
+    Files (in ``output_dir``, made if missing): ``benchmark.md`` (how the references are
+    made, the summary, one table per sea state, the figures and links to the learning
+    curves of trained policies), ``benchmark.json`` (:meth:`BenchmarkResult.to_json`),
+    ``benchmark.csv`` (:meth:`BenchmarkResult.to_csv`), ``ratio_to_oracle.png`` (bars
+    of the ratio per sea state and controller) and, when the result holds traces,
+    ``time_series.png`` (resistance, velocity and load power of the best trained policy
+    and the best controller beside the oracle). The figures are drawn on their own Agg canvas: the user's
+    matplotlib backend and pyplot state are left alone.
+
+    Parameters
+    ----------
+    result : BenchmarkResult
+        What :func:`~wec_gym.benchmark.run_benchmark` returned.
+    output_dir : str or Path
+        Directory of the report.
+    reading : str, optional
+        A written interpretation (Markdown) placed after the summary as "Reading".
+
+    Returns
+    -------
+    dict of str to Path
+        The written files by kind: ``"markdown"``, ``"json"``, ``"csv"``, ``"ratio_figure"``
+        and ``"time_series_figure"`` (when drawn).
+    """
+    if not isinstance(result, BenchmarkResult):
+        raise TypeError(f"result must be a BenchmarkResult; got {type(result).__name__}")
+    if not isinstance(output_dir, (str, os.PathLike)):
+        raise TypeError(f"output_dir must be a path; got {type(output_dir).__name__}")
+    out = Path(output_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"output_dir must be a directory; got the file {str(out)!r}")
+    out.mkdir(parents=True, exist_ok=True)
+    files: dict[str, Path] = {}
+    files["json"] = out / "benchmark.json"
+    result.to_json(files["json"])
+    files["csv"] = out / "benchmark.csv"
+    result.to_csv(files["csv"])
+    files["ratio_figure"] = plot_ratio_to_oracle(result, out / "ratio_to_oracle.png")
+    if result.traces:
+        files["time_series_figure"] = plot_benchmark_traces(result, out / "time_series.png")
+    files["markdown"] = out / "benchmark.md"
+    files["markdown"].write_text(_markdown(result, out, files, reading), encoding="utf-8")
+    return files
+
+
+def _markdown(
+    result: BenchmarkResult, out: Path, files: dict[str, Path], reading: str | None = None
+) -> str:
+    suite = result.suite
+    seeds = ", ".join(str(s) for s in suite.seeds)
+    oracle_seeds = ", ".join(str(s) for s in suite.oracle_seeds)
+    lines = [
+        f"# Benchmark: suite `{suite.name}`",
+        "",
+        suite.description,
+        "",
+        f"Evaluation seeds {seeds} (one episode each per sea state and controller: every "
+        f"controller meets the same waves); {suite.episode_duration:g} s episodes after "
+        f"{suite.warmup:g} s of warm-up; wec-gym {result.package_version}; run time "
+        f"{result.wall_time:.1f} s.",
+        "",
+        "References: **oracle** is the golden-section optimum of a constant resistance "
+        f"(the seed study's method) on other realisations of the sea state (seeds "
+        f"{oracle_seeds}; a regular wave has one, at phase 0), held on the evaluation "
+        "episodes; every ratio is a controller's "
+        "load power divided by the oracle's on the same seed, then averaged over the seeds "
+        "(the oracle's is exactly 1). **tuned-constant** is the same search on the "
+        "evaluation episodes themselves: no constant resistance does better on these waves, "
+        "so a controller's gain over the oracle is adaptive control only where it also "
+        "exceeds tuned-constant. With a drifting sea the oracle is tuned for the sea at the "
+        "start of the episode.",
+        "",
+        *(_ceiling_lines(result) if result.ceiling is not None else []),
+        "## Summary",
+        "",
+        *_summary_lines(result),
+        "",
+        *(["## Reading", "", reading.strip(), ""] if reading else []),
+        "## Results per sea state",
+        "",
+        "P_load: mean load power and its standard deviation over the seeds; ratio: to the "
+        "oracle, per seed then mean (std over the seeds); P_mech: mean PTO power; "
+        "efficiency: load energy / PTO work; peak/mean: largest control-interval load power "
+        "over the episode mean; max stroke: largest |heave| at the control instants; "
+        "decisions/s: controller calls per second of wall-clock time.",
+    ]
+    for sea in suite.sea_states:
+        ref = result.references[sea.name]
+        about = f"{sea.description[:1].upper()}{sea.description[1:]}. " if sea.description else ""
+        lines += [
+            "",
+            f"### {sea.name}",
+            "",
+            f"{sea.label()}. {about}Oracle R = {ref.oracle_resistance:.4g} Ω (tuned on "
+            f"{ref.oracle_waves()}), tuned constant "
+            f"R = {ref.tuned_resistance:.4g} Ω.",
+            "",
+            *_markdown_table(result, sea.name),
+            *_yardstick_lines(result, sea),
+        ]
+    lines += ["", "## Figures", "", f"![ratio to the oracle]({files['ratio_figure'].name})"]
+    if "time_series_figure" in files:
+        names = " and ".join(f"`{t.controller}`" for t in result.traces)
+        lines += [
+            "",
+            f"A window of {names} on `{result.traces[0].sea_state}` (seed "
+            f"{result.traces[0].seed}):",
+            "",
+            f"![time series]({files['time_series_figure'].name})",
+        ]
+    curves = []
+    for name, info in result.controllers.items():
+        run_dir = info.get("run_dir")
+        if run_dir and (Path(run_dir) / "learning_curve.png").is_file():
+            target = Path(os.path.relpath(Path(run_dir) / "learning_curve.png", out))
+            curves.append(f"- [{name}]({target.as_posix()})")
+    if curves:
+        lines += ["", "## Learning curves", "", *curves]
+    return "\n".join(lines) + "\n"

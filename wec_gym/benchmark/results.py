@@ -1,0 +1,373 @@
+"""The benchmark's results: rows per sea state and controller, traces, the whole result.
+
+:class:`BenchmarkRow` holds one controller's per-seed figures on one sea state and its
+ratio to the oracle, :class:`Trace` a recorded window of one episode, and
+:class:`BenchmarkResult` all of them with the lookups (ratio, best controller, gap
+closed) and the plain outputs: a text table, JSON and CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..evaluation import EvaluationResult
+from .references import REFERENCES, ReferenceLoads, yardstick
+from .suites import BenchmarkSuite
+
+__all__ = ["BenchmarkResult", "BenchmarkRow", "Trace"]
+
+
+def _json_ready(value: Any) -> Any:
+    """``value`` with non-finite floats as ``None`` (strict JSON), arrays as lists."""
+    if isinstance(value, dict):
+        return {str(k): _json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _json_ready(value.tolist())
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+#: Columns of the tables: (key, header, unit, format).
+_COLUMNS = (
+    ("mean_load_power_kw", "P_load", "kW", "{:.3f}"),
+    ("std_load_power_kw", "std", "kW", "{:.3f}"),
+    ("ratio_to_oracle", "ratio", "-", "{:.4f}"),
+    ("ratio_std", "ratio std", "-", "{:.4f}"),
+    ("mean_mechanical_power_kw", "P_mech", "kW", "{:.3f}"),
+    ("efficiency", "efficiency", "-", "{:.3f}"),
+    ("peak_to_mean", "peak/mean", "-", "{:.2f}"),
+    ("max_stroke_m", "max stroke", "m", "{:.3f}"),
+    ("decisions_per_second", "decisions/s", "1/s", "{:.3g}"),
+)
+#: The column of the share of the oracle-to-ceiling gap a controller closes.
+_GAP_COLUMN = ("gap_closed", "gap closed", "-", "{:.3f}")
+
+
+@dataclass(frozen=True, eq=False)
+class BenchmarkRow:
+    """One controller on one sea state: per-seed figures and the ratio to the oracle.
+
+    Parameters
+    ----------
+    sea_state : str
+        Name of the sea state.
+    controller : str
+        Name of the controller.
+    evaluation : EvaluationResult
+        Per-seed figures from :func:`~wec_gym.evaluation.evaluate`.
+    ratio : ndarray
+        Per-seed load power divided by the oracle's on the same seed [-].
+    wall_time : float
+        Wall-clock time of building and evaluating the controller [s].
+    resistance : float or None
+        The held resistance of a reference row [ohm]; ``None`` for controllers.
+    """
+
+    sea_state: str
+    controller: str
+    evaluation: EvaluationResult
+    ratio: NDArray[np.float64]
+    wall_time: float
+    resistance: float | None = None
+
+    def summary(self) -> dict[str, float]:
+        """Means over the seeds (and spreads), in the units of the column keys."""
+        ev = self.evaluation
+        ddof = 1 if len(ev.seeds) > 1 else 0
+        return {
+            "mean_load_power_kw": float(np.mean(ev.mean_load_power)) / 1e3,
+            "std_load_power_kw": float(np.std(ev.mean_load_power, ddof=ddof)) / 1e3,
+            "ratio_to_oracle": float(np.mean(self.ratio)),
+            "ratio_std": float(np.std(self.ratio, ddof=ddof)),
+            "mean_mechanical_power_kw": float(np.mean(ev.mean_mechanical_power)) / 1e3,
+            "efficiency": float(np.mean(ev.efficiency)),
+            "peak_to_mean": float(np.mean(ev.peak_to_mean)),
+            "max_stroke_m": float(np.max(ev.max_stroke)),
+            "decisions_per_second": float(np.mean(ev.decisions_per_second)),
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data: names, summary, per-seed figures and ratios."""
+        return {
+            "sea_state": self.sea_state,
+            "controller": self.controller,
+            "resistance": self.resistance,
+            "wall_time": self.wall_time,
+            "summary": self.summary(),
+            "per_seed": self.evaluation.to_dict() | {"ratio_to_oracle": self.ratio.tolist()},
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Trace:
+    """A recorded window of one episode of one controller.
+
+    Parameters
+    ----------
+    controller : str
+        Name of the controller.
+    sea_state : str
+        Name of the sea state.
+    seed : int
+        Wave seed of the episode.
+    time : ndarray
+        Simulated time at the end of each control interval [s].
+    resistance : ndarray
+        Load resistance held during the interval [ohm].
+    velocity : ndarray
+        Heave velocity at the end of the interval [m/s].
+    load_power : ndarray
+        Mean load power of the interval [W].
+    eta : ndarray
+        Wave elevation at the end of the interval [m].
+    """
+
+    controller: str
+    sea_state: str
+    seed: int
+    time: NDArray[np.float64]
+    resistance: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    load_power: NDArray[np.float64]
+    eta: NDArray[np.float64]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data."""
+        out: dict[str, Any] = {
+            "controller": self.controller,
+            "sea_state": self.sea_state,
+            "seed": self.seed,
+        }
+        for name in ("time", "resistance", "velocity", "load_power", "eta"):
+            out[name] = getattr(self, name).tolist()
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class BenchmarkResult:
+    """Every controller on every sea state of a suite.
+
+    Parameters
+    ----------
+    suite : BenchmarkSuite
+        The suite that was run.
+    rows : tuple of BenchmarkRow
+        One row per sea state and controller, the references first.
+    references : dict of str to ReferenceLoads
+        The reference resistances per sea state.
+    controllers : dict of str to dict
+        Per controller: ``kind`` (``"reference"``, ``"predictor"`` or ``"factory"``),
+        ``type`` (class name), ``run_dir`` (a trained policy's run directory, or
+        ``None``) and ``own_env_config`` (whether it ran on its own env config).
+    traces : tuple of Trace
+        Recorded windows for the report (the best trained policy, the best controller,
+        the ceiling and the oracle).
+    ceiling : str or None
+        The controller that is the ceiling of the gap-closed column (``None``: no such
+        column).
+    wall_time : float
+        Wall-clock time of the whole run [s].
+    package_version : str
+        ``wec_gym.__version__``.
+    """
+
+    suite: BenchmarkSuite
+    rows: tuple[BenchmarkRow, ...]
+    references: dict[str, ReferenceLoads]
+    controllers: dict[str, dict[str, Any]]
+    traces: tuple[Trace, ...] = ()
+    ceiling: str | None = None
+    wall_time: float = 0.0
+    package_version: str = ""
+
+    # ------------------------------------------------------------------ lookup
+    @property
+    def controller_names(self) -> list[str]:
+        """The rows' controllers, references first, in the order of the run."""
+        return list(self.controllers)
+
+    @property
+    def sea_state_names(self) -> list[str]:
+        """The suite's sea states, in order."""
+        return [sea.name for sea in self.suite.sea_states]
+
+    def row(self, sea_state: str, controller: str) -> BenchmarkRow:
+        """The row of one sea state and controller."""
+        for row in self.rows:
+            if row.sea_state == sea_state and row.controller == controller:
+                return row
+        raise KeyError(f"no row for sea_state={sea_state!r}, controller={controller!r}")
+
+    def mean_ratio(self, controller: str) -> float:
+        """Ratio to the oracle averaged over the seeds, then over the sea states [-]."""
+        return float(
+            np.mean(
+                [
+                    self.row(sea, controller).summary()["ratio_to_oracle"]
+                    for sea in self.sea_state_names
+                ]
+            )
+        )
+
+    def best_controller(self) -> str | None:
+        """The controller, neither a reference nor the ceiling, with the highest
+        :meth:`mean_ratio` (``None`` if none)."""
+        names = [n for n in self.controller_names if n not in REFERENCES and n != self.ceiling]
+        if not names:
+            return None
+        return max(names, key=self.mean_ratio)
+
+    def gap_closed(self, sea_state: str, controller: str) -> float:
+        """Share of the gap between the oracle and the ceiling that a controller closes [-].
+
+        ``(r - 1) / (r_ceiling - 1)`` with ``r`` the controller's ratio to the oracle
+        (mean over the seeds) and ``r_ceiling`` the ceiling's: 0 at the oracle, 1 at
+        the ceiling, negative below the oracle. NaN without a ceiling, or where the
+        ceiling is not above the oracle.
+        """
+        if self.ceiling is None:
+            return math.nan
+        top = self.row(sea_state, self.ceiling).summary()["ratio_to_oracle"] - 1.0
+        if not top > 0.0:
+            return math.nan
+        return (self.row(sea_state, controller).summary()["ratio_to_oracle"] - 1.0) / top
+
+    def figures(self, sea_state: str, controller: str) -> dict[str, float]:
+        """A row's summary with its gap closed (when there is a ceiling), by column key."""
+        summary = self.row(sea_state, controller).summary()
+        if self.ceiling is not None:
+            summary["gap_closed"] = self.gap_closed(sea_state, controller)
+        return summary
+
+    def columns(self) -> tuple[tuple[str, str, str, str], ...]:
+        """The table's columns: ``(key, header, unit, format)``, with the gap closed
+        when there is a ceiling."""
+        if self.ceiling is None:
+            return _COLUMNS
+        return (*_COLUMNS[:4], _GAP_COLUMN, *_COLUMNS[4:])
+
+    # ------------------------------------------------------------------ output
+    def table(self) -> str:
+        """The rows as fixed-width text, one block per sea state."""
+        columns = self.columns()
+        headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
+        lines = [
+            f"Benchmark suite {self.suite.name!r}: seeds {list(self.suite.seeds)}, "
+            f"{self.suite.episode_duration:g} s episodes after {self.suite.warmup:g} s warm-up"
+        ]
+        for sea in self.suite.sea_states:
+            ref = self.references[sea.name]
+            lines.append("")
+            lines.append(
+                f"{sea.name}: {sea.label()}; oracle R = {ref.oracle_resistance:.4g} ohm "
+                f"({ref.oracle_waves()}), tuned constant R = "
+                f"{ref.tuned_resistance:.4g} ohm"
+            )
+            cells = [
+                [name]
+                + [fmt.format(self.figures(sea.name, name)[key]) for key, _, _, fmt in columns]
+                for name in self.controller_names
+            ]
+            widths = [max(len(h), *(len(c[i]) for c in cells)) for i, h in enumerate(headers)]
+            lines.append(
+                "  ".join(
+                    h.ljust(w) if i == 0 else h.rjust(w)
+                    for i, (h, w) in enumerate(zip(headers, widths, strict=True))
+                )
+            )
+            lines.append("  ".join("-" * w for w in widths))
+            for c in cells:
+                lines.append(
+                    "  ".join(
+                        v.ljust(w) if i == 0 else v.rjust(w)
+                        for i, (v, w) in enumerate(zip(c, widths, strict=True))
+                    )
+                )
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (strict-JSON-ready: non-finite numbers become ``None``)."""
+        return _json_ready(
+            {
+                "suite": self.suite.to_dict(),
+                "package_version": self.package_version,
+                "wall_time": self.wall_time,
+                "controllers": self.controllers,
+                "references": {k: v.to_dict() for k, v in self.references.items()},
+                "mean_ratio": {n: self.mean_ratio(n) for n in self.controller_names},
+                "ceiling": self.ceiling,
+                "gap_closed": {
+                    sea: {n: self.gap_closed(sea, n) for n in self.controller_names}
+                    for sea in self.sea_state_names
+                },
+                "yardsticks": {
+                    sea.name: dataclasses.asdict(bounds)
+                    for sea in self.suite.sea_states
+                    if (bounds := yardstick(self.suite, sea)) is not None
+                },
+                "rows": [row.to_dict() for row in self.rows],
+                "traces": [trace.to_dict() for trace in self.traces],
+            }
+        )
+
+    def to_json(self, path: str | Path | None = None) -> str:
+        """:meth:`to_dict` as JSON text; also written to ``path`` if given."""
+        text = json.dumps(self.to_dict(), indent=1, allow_nan=False)
+        if path is not None:
+            Path(path).write_text(text + "\n", encoding="utf-8")
+        return text
+
+    def to_csv(self, path: str | Path | None = None) -> str:
+        """One line per sea state and controller (means over the seeds) as CSV text.
+
+        Columns: sea state and its Hs [m], Tp [s], spectrum and drift [1/h], the
+        controller, the number of seeds, the summary figures (units in the column names)
+        and the held resistance of the reference rows [ohm]. Also written to ``path`` if
+        given.
+        """
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        keys = [key for key, _, _, _ in self.columns()]
+        writer.writerow(
+            [
+                "sea_state",
+                "Hs_m",
+                "Tp_s",
+                "spectrum",
+                "sea_state_drift_per_h",
+                "controller",
+                "n_seeds",
+                *keys,
+                "resistance_ohm",
+            ]
+        )
+        for row in self.rows:
+            sea = self.suite.sea_state(row.sea_state)
+            summary = self.figures(row.sea_state, row.controller)
+            writer.writerow(
+                [
+                    sea.name, sea.sea_state.Hs, sea.sea_state.Tp, sea.sea_state.spectrum,
+                    sea.sea_state_drift, row.controller, len(row.evaluation.seeds),
+                    *(repr(summary[k]) for k in keys),
+                    "" if row.resistance is None else repr(row.resistance),
+                ]
+            )  # fmt: skip
+        text = buffer.getvalue()
+        if path is not None:
+            Path(path).write_text(text, encoding="utf-8")
+        return text

@@ -1,0 +1,382 @@
+"""The benchmark's suites: sea states, held-out seeds and episode settings.
+
+A :class:`BenchmarkSuite` fixes the sea states (:class:`BenchmarkSeaState`), the
+held-out evaluation seeds (outside :data:`TRAINING_SEEDS`), the oracle's seeds and the
+episode settings; :data:`SUITES` holds the two standard ones, :data:`QUICK` and
+:data:`FULL`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..envs.config import EnvConfig
+from ..envs.sea_states import RegularSea, SeaState
+from ..physics.checks import require_in_range, require_seeds
+
+__all__ = [
+    "FULL",
+    "QUICK",
+    "SUITES",
+    "TRAINING_SEEDS",
+    "BenchmarkSeaState",
+    "BenchmarkSuite",
+    "resolve_suite",
+]
+
+#: Wave seeds reserved for training; evaluation seeds must lie outside them.
+TRAINING_SEEDS = range(0, 100)
+
+_SPECTRUM_ABBREVIATIONS = {"pierson-moskowitz": "PM", "jonswap": "JONSWAP", "bretschneider": "BS"}
+
+
+def _name(name: str, value: Any) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise TypeError(f"{name} must be a non-empty string; got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class BenchmarkSeaState:
+    """One sea state of a suite.
+
+    Parameters
+    ----------
+    name : str
+        Short name, used in the tables and files (e.g. ``"seed-irregular"``).
+    sea_state : SeaState or RegularSea
+        Significant wave height [m], peak period [s], spectrum (and JONSWAP ``gamma``),
+        or a regular wave's amplitude [m] and angular frequency [rad/s]. It is the sea at
+        ``t = 0``; with a drift it is also the sea the oracle is tuned for.
+    sea_state_drift : float
+        Relative change of the wave amplitude per hour, ``(1 + drift t)`` from
+        ``t = 0`` [1/h], in (-1, 10]; 0 for a stationary sea.
+    description : str
+        One line for the report.
+    """
+
+    name: str
+    sea_state: SeaState | RegularSea
+    sea_state_drift: float = 0.0
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        _name("name", self.name)
+        if not isinstance(self.sea_state, (SeaState, RegularSea)):
+            raise TypeError(
+                f"sea_state must be a SeaState (Hs [m], Tp [s], spectrum) or a RegularSea; got "
+                f"{type(self.sea_state).__name__}"
+            )
+        drift = require_in_range(
+            "sea_state_drift", self.sea_state_drift, -1.0, 10.0, low_open=True, unit="1/h"
+        )
+        object.__setattr__(self, "sea_state_drift", drift)
+        if not isinstance(self.description, str):
+            raise TypeError(f"description must be a string; got {self.description!r}")
+
+    def label(self) -> str:
+        """``"PM Hs 0.8 m, Tp 7.85 s"`` (``"regular H 0.8 m, omega 0.8 rad/s"``) and the
+        drift, if any."""
+        sea = self.sea_state
+        if isinstance(sea, RegularSea):
+            text = f"regular H {sea.Hs:g} m, omega {sea.omega:g} rad/s (T {sea.Tp:.3g} s)"
+            if self.sea_state_drift:
+                text += f", amplitude drift {self.sea_state_drift:+g}/h"
+            return text
+        spectrum = _SPECTRUM_ABBREVIATIONS.get(sea.spectrum, sea.spectrum)
+        if sea.spectrum == "jonswap":
+            spectrum += f" (gamma {sea.gamma:g})"
+        text = f"{spectrum} Hs {sea.Hs:g} m, Tp {sea.Tp:.3g} s"
+        if self.sea_state_drift:
+            text += f", amplitude drift {self.sea_state_drift:+g}/h"
+        return text
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data; a regular wave's ``Hs`` and ``Tp`` are its height and period."""
+        sea = self.sea_state
+        regular = isinstance(sea, RegularSea)
+        return {
+            "name": self.name,
+            "Hs": sea.Hs,
+            "Tp": sea.Tp,
+            "spectrum": sea.spectrum,
+            "gamma": None if regular else sea.gamma,  # type: ignore[union-attr]
+            "amplitude": sea.amplitude if regular else None,  # type: ignore[union-attr]
+            "omega": sea.omega if regular else None,  # type: ignore[union-attr]
+            "sea_state_drift": self.sea_state_drift,
+            "description": self.description,
+        }
+
+
+@dataclass(frozen=True)
+class BenchmarkSuite:
+    """Sea states, held-out seeds and episode settings on which controllers are scored.
+
+    Parameters
+    ----------
+    name : str
+        Name of the suite (a key of :data:`SUITES` for the standard ones).
+    sea_states : tuple of BenchmarkSeaState
+        The sea states, names unique.
+    seeds : tuple of int
+        Evaluation wave seeds, one episode each per sea state and controller; outside
+        :data:`TRAINING_SEEDS` (0-99) and the ``oracle_seeds``.
+    episode_duration : float
+        Controlled time of each episode, a whole multiple of every evaluated
+        controller's ``ctrl_dt`` [s].
+    warmup : float
+        Simulated time before the first observation, at the env's geometric-mean
+        resistance [s].
+    oracle_seeds : tuple of int
+        Wave seeds of the golden-section search of the oracle (other realisations of the
+        same sea states than ``seeds``).
+    tolerance : float
+        Relative tolerance of both golden-section searches on the resistance [-].
+    trace_sea_state : str
+        The sea state whose time series :func:`~wec_gym.benchmark.run_benchmark` records for the report.
+    env_config : EnvConfig
+        The env of every controller that does not bring its own (the plant, the
+        observations, ``ctrl_dt``, the resistance range, ``n_components``); its sea and
+        episode settings are replaced by the suite's.
+    description : str
+        What the suite is for, one paragraph.
+
+    Notes
+    -----
+    The suite fixes the waves: a controller with its own env config (a trained policy)
+    runs with the suite's sea state, drift, warm-up, episode duration and number of wave
+    components substituted, so that it meets the same realisations as the baselines.
+    """
+
+    name: str
+    sea_states: tuple[BenchmarkSeaState, ...]
+    seeds: tuple[int, ...]
+    episode_duration: float
+    warmup: float = 60.0
+    oracle_seeds: tuple[int, ...] = (0, 1, 2)
+    tolerance: float = 0.01
+    trace_sea_state: str = "seed-irregular"
+    env_config: EnvConfig = field(default_factory=EnvConfig)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        _name("name", self.name)
+        states = self.sea_states
+        if isinstance(states, BenchmarkSeaState) or not isinstance(states, Iterable):
+            raise TypeError(f"sea_states must be a sequence of BenchmarkSeaState; got {states!r}")
+        states = tuple(states)
+        if not states:
+            raise ValueError("sea_states must hold at least one BenchmarkSeaState; got none")
+        for i, sea in enumerate(states):
+            if not isinstance(sea, BenchmarkSeaState):
+                raise TypeError(
+                    f"sea_states must hold BenchmarkSeaState; got sea_states[{i}] = {sea!r}"
+                )
+        names = [sea.name for sea in states]
+        if len(set(names)) != len(names):
+            raise ValueError(f"sea_states must have unique names; got {names}")
+        object.__setattr__(self, "sea_states", states)
+        seeds = require_seeds("seeds", self.seeds, distinct=True)
+        training = [s for s in seeds if s in TRAINING_SEEDS]
+        if training:
+            raise ValueError(
+                f"seeds must be held out: outside the training seeds "
+                f"{TRAINING_SEEDS.start}-{TRAINING_SEEDS.stop - 1}; got {training}"
+            )
+        oracle_seeds = require_seeds("oracle_seeds", self.oracle_seeds, distinct=True)
+        shared = sorted(set(seeds) & set(oracle_seeds))
+        if shared:
+            raise ValueError(
+                f"oracle_seeds must differ from the evaluation seeds; both hold {shared}"
+            )
+        object.__setattr__(self, "seeds", seeds)
+        object.__setattr__(self, "oracle_seeds", oracle_seeds)
+        if not isinstance(self.env_config, EnvConfig):
+            raise TypeError(
+                f"env_config must be an EnvConfig; got {type(self.env_config).__name__}"
+            )
+        tol = require_in_range("tolerance", self.tolerance, 1e-6, 0.5, low_open=False)
+        object.__setattr__(self, "tolerance", tol)
+        if self.trace_sea_state not in names:
+            raise ValueError(
+                f"trace_sea_state must be one of the suite's sea states {names}; got "
+                f"{self.trace_sea_state!r}"
+            )
+        # every env config is made (and so validated) once, here
+        for sea in states:
+            self.env_config_for(sea)
+        object.__setattr__(self, "warmup", float(self.warmup))
+        object.__setattr__(self, "episode_duration", float(self.episode_duration))
+
+    def sea_state(self, name: str) -> BenchmarkSeaState:
+        """The sea state called ``name``."""
+        for sea in self.sea_states:
+            if sea.name == name:
+                return sea
+        raise ValueError(
+            f"name must be one of the suite's sea states {[s.name for s in self.sea_states]}; "
+            f"got {name!r}"
+        )
+
+    def env_config_for(
+        self, sea: str | BenchmarkSeaState, base: EnvConfig | None = None
+    ) -> EnvConfig:
+        """The env config of one sea state: ``base`` with the suite's sea and episode.
+
+        Parameters
+        ----------
+        sea : str or BenchmarkSeaState
+            A sea state of the suite, or its name.
+        base : EnvConfig, optional
+            The controller's own env config; default the suite's ``env_config``.
+
+        Returns
+        -------
+        EnvConfig
+            ``base`` with ``sea_state``, ``sea_state_drift``, ``warmup``,
+            ``episode_duration`` and ``n_components`` of the suite.
+        """
+        entry = sea if isinstance(sea, BenchmarkSeaState) else self.sea_state(sea)
+        base = self.env_config if base is None else base
+        if not isinstance(base, EnvConfig):
+            raise TypeError(f"base must be an EnvConfig or None; got {type(base).__name__}")
+        return base.replace(
+            sea_state=entry.sea_state,
+            sea_state_drift=entry.sea_state_drift,
+            warmup=self.warmup,
+            episode_duration=self.episode_duration,
+            n_components=self.env_config.n_components,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (the env config as :meth:`EnvConfig.to_dict`)."""
+        return {
+            "name": self.name,
+            "sea_states": [sea.to_dict() for sea in self.sea_states],
+            "seeds": list(self.seeds),
+            "episode_duration": self.episode_duration,
+            "warmup": self.warmup,
+            "oracle_seeds": list(self.oracle_seeds),
+            "tolerance": self.tolerance,
+            "trace_sea_state": self.trace_sea_state,
+            "env_config": self.env_config.to_dict(),
+            "description": self.description,
+        }
+
+
+_SEED_REGULAR = BenchmarkSeaState(
+    "seed-regular",
+    RegularSea(amplitude=0.4, omega=0.8),
+    description=(
+        "the seed study's regular wave (H 0.8 m, omega 0.8 rad/s); each seed draws the "
+        "wave's phase"
+    ),
+)
+_SEED_IRREGULAR = BenchmarkSeaState(
+    "seed-irregular",
+    SeaState(Hs=0.8, Tp=2 * np.pi / 0.8, spectrum="pierson-moskowitz"),
+    description="the seed study's irregular sea (Pierson-Moskowitz, Hs 0.8 m, Tp 2 pi/0.8 s)",
+)
+_SMALL_SHORT = BenchmarkSeaState(
+    "small-short",
+    SeaState(Hs=0.5, Tp=4.0, spectrum="pierson-moskowitz"),
+    description="small, short waves: the low corner of the sweep grid",
+)
+_MODERATE_JONSWAP = BenchmarkSeaState(
+    "moderate-jonswap",
+    SeaState(Hs=1.5, Tp=6.0, spectrum="jonswap", gamma=3.3),
+    description="a peaked wind sea near the buoy's heave resonance",
+)
+_LARGE_LONG = BenchmarkSeaState(
+    "large-long",
+    SeaState(Hs=3.0, Tp=10.0, spectrum="pierson-moskowitz"),
+    description="large, long waves: the high corner of the sweep grid",
+)
+_LONG_SWELL = BenchmarkSeaState(
+    "long-swell-jonswap",
+    SeaState(Hs=1.0, Tp=12.0, spectrum="jonswap", gamma=3.3),
+    description="a narrow-banded long swell, far below resonance",
+)
+_DRIFTING = BenchmarkSeaState(
+    "drifting",
+    SeaState(Hs=1.0, Tp=7.0, spectrum="pierson-moskowitz"),
+    sea_state_drift=2.0,
+    description=(
+        "a growing sea: the wave amplitude rises linearly, by a factor (1 + 2 t / 1 h), "
+        "from Hs 1.0 m at t = 0 to about 1.37 m at the end of the episode"
+    ),
+)
+
+#: The full suite: seven sea states, five held-out seeds, 600 s episodes.
+FULL = BenchmarkSuite(
+    name="full",
+    sea_states=(
+        _SEED_REGULAR,
+        _SEED_IRREGULAR,
+        _SMALL_SHORT,
+        _MODERATE_JONSWAP,
+        _LARGE_LONG,
+        _LONG_SWELL,
+        _DRIFTING,
+    ),
+    seeds=(1000, 1001, 1002, 1003, 1004),
+    episode_duration=600.0,
+    warmup=60.0,
+    description=(
+        "The seed study's regular wave (H 0.8 m, omega 0.8 rad/s) and irregular sea "
+        "(Pierson-Moskowitz, Hs 0.8 m, Tp 2 pi/0.8 s), four sea states from the corners and "
+        "the middle of the sweep grid (Hs 0.5-3 m, Tp 4-12 s, Pierson-Moskowitz and "
+        "JONSWAP) and one whose sea grows during the episode; five held-out seeds "
+        "(1000-1004), 600 s episodes after 60 s of warm-up. The oracle is tuned on seeds "
+        "0-2 (on the wave at phase 0 for the regular wave)."
+    ),
+)
+
+#: The quick suite: three sea states, three held-out seeds, 300 s episodes.
+QUICK = BenchmarkSuite(
+    name="quick",
+    sea_states=(_SEED_IRREGULAR, _SMALL_SHORT, _LARGE_LONG),
+    seeds=(1000, 1001, 1002),
+    episode_duration=300.0,
+    warmup=60.0,
+    description=(
+        "A reduced suite for a first look: the seed study's irregular sea and the small-short "
+        "and large-long corners of the sweep grid (Pierson-Moskowitz), three held-out seeds "
+        "(1000-1002), 300 s episodes after 60 s of warm-up; the oracle is tuned on seeds 0-2."
+    ),
+)
+
+#: The standard suites by name.
+SUITES: dict[str, BenchmarkSuite] = {"quick": QUICK, "full": FULL}
+
+
+def resolve_suite(suite: Any) -> BenchmarkSuite:
+    """The suite itself, or the standard suite of that name in :data:`SUITES`.
+
+    Parameters
+    ----------
+    suite : BenchmarkSuite or str
+        A suite, or ``"quick"`` / ``"full"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    TypeError
+        For anything but a suite or a name.
+    """
+    if isinstance(suite, BenchmarkSuite):
+        return suite
+    if isinstance(suite, str):
+        if suite not in SUITES:
+            raise ValueError(
+                f"suite must be one of {sorted(SUITES)} or a BenchmarkSuite; got {suite!r}"
+            )
+        return SUITES[suite]
+    raise TypeError(
+        f"suite must be a name in {sorted(SUITES)} or a BenchmarkSuite; got {type(suite).__name__}"
+    )
