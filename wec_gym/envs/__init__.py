@@ -7,14 +7,16 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from .config import EnvConfig
+from .config import MAX_EPISODE_STEPS, EnvConfig
 from .observations import OBSERVABLES, Observable, ObservationLayout
 from .sea_states import RegularSea, SeaState, SeaStateDistribution
+from .vector import WaveToWireVectorEnv
 from .wave_to_wire import WaveToWireEnv, action_to_resistance, resistance_to_action
 from .wrappers import SeaStateObservation
 
 __all__ = [
     "ENV_ID",
+    "MAX_EPISODE_STEPS",
     "OBSERVABLES",
     "SCATTER_ENV_ID",
     "TRAINING_SCATTER",
@@ -26,6 +28,7 @@ __all__ = [
     "SeaStateDistribution",
     "SeaStateObservation",
     "WaveToWireEnv",
+    "WaveToWireVectorEnv",
     "action_to_resistance",
     "register",
     "resistance_to_action",
@@ -38,22 +41,23 @@ SCATTER_ENV_ID = "wec_gym/WaveToWireScatter-v0"
 #: equally weighted (inside the shipped sweep's grid, every one below the breaking
 #: steepness).
 TRAINING_SCATTER = SeaStateDistribution.scatter(Hs=(0.5, 1.0, 2.0, 3.0), Tp=(5.0, 7.0, 9.0, 11.0))
-#: Default episode length in control steps: 300 s at ctrl_dt = 0.25 s.
-MAX_EPISODE_STEPS = 1200
 
 
 def register() -> None:
-    """Register ``wec_gym/WaveToWire-v0`` and ``wec_gym/WaveToWireScatter-v0``, once."""
+    """Register ``wec_gym/WaveToWire-v0`` and ``wec_gym/WaveToWireScatter-v0``, once, each
+    with :class:`WaveToWireVectorEnv` as its vector entry point."""
     if ENV_ID not in gym.registry:
         gym.register(
             id=ENV_ID,
             entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
+            vector_entry_point="wec_gym.envs.vector:WaveToWireVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
         )
     if SCATTER_ENV_ID not in gym.registry:
         gym.register(
             id=SCATTER_ENV_ID,
             entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
+            vector_entry_point="wec_gym.envs.vector:WaveToWireVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
             kwargs={"sea_state": TRAINING_SCATTER},
         )

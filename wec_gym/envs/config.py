@@ -20,7 +20,11 @@ from ..physics.serialization import from_dict, to_dict
 from .observations import DEFAULT_OBSERVATIONS, OBSERVABLES, ObservationLayout
 from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
-__all__ = ["EnvConfig"]
+__all__ = ["MAX_EPISODE_STEPS", "EnvConfig"]
+
+#: Default episode length in control steps, the registered time limit (300 s at the
+#: default ctrl_dt = 0.25 s; it does not follow ``ctrl_dt`` or ``episode_duration``).
+MAX_EPISODE_STEPS = 1200
 
 
 def _number(

@@ -5,12 +5,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
 from ..physics.kernel_interface import SERIES
 
-__all__ = ["DEFAULT_OBSERVATIONS", "OBSERVABLES", "Observable", "ObservationLayout"]
+__all__ = [
+    "DEFAULT_OBSERVATIONS",
+    "OBSERVABLES",
+    "Observable",
+    "ObservationLayout",
+    "push_sample",
+]
 
 
 class Observable(NamedTuple):
@@ -135,3 +142,47 @@ class ObservationLayout:
         return np.array(
             [special[s] if s in special else SERIES.index(s) for s in sources], dtype=np.int64
         )
+
+
+@nb.njit(cache=True)
+def push_sample(
+    history, series, eta, resistance_action, sources, scales, low, high, observation
+):  # pragma: no cover - jit
+    """Shift ``history`` up one row, fill its last row with the scaled signals, and write
+    the flat observation, clipped to ``[low, high]``, into ``observation``.
+
+    Parameters
+    ----------
+    history : ndarray, shape (history, n)
+        The scaled samples, oldest row first; advanced in place.
+    series : ndarray, shape (N_SERIES,)
+        The kernel's :data:`~wec_gym.physics.kernel_interface.SERIES` at the sample.
+    eta : float
+        Wave elevation at the sample [m].
+    resistance_action : float
+        The load resistance in force, in action units [-].
+    sources : ndarray of int
+        Per signal, a ``series`` column, or ``SOURCE_ETA`` or ``SOURCE_RESISTANCE``.
+    scales : ndarray
+        Per signal, its scale [signal unit].
+    low, high : ndarray of float32
+        Bounds of the flat observation.
+    observation : ndarray of float32, shape (history * n,)
+        Where the observation goes.
+    """
+    n_rows = history.shape[0]
+    for i in range(n_rows - 1):
+        for k in range(history.shape[1]):
+            history[i, k] = history[i + 1, k]
+    for k in range(sources.shape[0]):
+        c = sources[k]
+        if c == SOURCE_ETA:
+            value = eta
+        elif c == SOURCE_RESISTANCE:
+            value = resistance_action
+        else:
+            value = series[c]
+        history[n_rows - 1, k] = value / scales[k]
+    flat = history.ravel()
+    for i in range(flat.shape[0]):
+        observation[i] = min(max(flat[i], low[i]), high[i])

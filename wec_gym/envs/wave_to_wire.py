@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Sequence
 from typing import Any
 
 import gymnasium as gym
-import numba as nb
 import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
@@ -22,14 +22,9 @@ from ..physics.kernel_interface import (
 )
 from ..physics.simulator import Simulator
 from ..physics.waves import RealisedWave
+from .actions import action_to_resistance, resistance_to_action
 from .config import EnvConfig
-from .observations import (
-    DEFAULT_OBSERVATIONS,
-    OBSERVABLES,
-    SOURCE_ETA,
-    SOURCE_RESISTANCE,
-    ObservationLayout,
-)
+from .observations import DEFAULT_OBSERVATIONS, OBSERVABLES, ObservationLayout, push_sample
 from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
 __all__ = [
@@ -41,53 +36,60 @@ __all__ = [
     "SeaStateDistribution",
     "WaveToWireEnv",
     "action_to_resistance",
+    "interval_outcome",
     "resistance_to_action",
 ]
 
 
-def action_to_resistance(action: float, r_min: float, r_max: float) -> float:
-    """Resistance [ohm] of an action in [-1, 1] (clipped): ``R_min (R_max/R_min)^((a+1)/2)``."""
-    a = min(max(float(action), -1.0), 1.0)
-    r = math.exp(math.log(r_min) + 0.5 * (a + 1.0) * math.log(r_max / r_min))
-    return min(max(r, r_min), r_max)  # no round-off outside the range
+def interval_outcome(
+    work: Sequence[Any] | NDArray[Any],
+    series: Sequence[Any] | NDArray[Any],
+    resistance: Any,
+    time: Any,
+    sea_state: Any,
+    ctrl_dt: float,
+    reward_scale: float,
+) -> tuple[Any, dict[str, Any]]:
+    """The reward and ``info`` of one control interval, for one plant or a batch.
 
+    Every argument but the last two is a plain number (one env) or an array with one
+    entry per plant (the batched env): the same expressions serve both.
 
-def resistance_to_action(resistance: float, r_min: float, r_max: float) -> float:
-    """Action in [-1, 1] giving ``resistance`` [ohm]; the resistance must lie in the range."""
-    if not (r_min * (1 - 1e-12) <= resistance <= r_max * (1 + 1e-12)):
-        raise ValueError(f"resistance must be in [{r_min:g}, {r_max:g}] ohm; got {resistance!r}")
-    a = 2.0 * math.log(resistance / r_min) / math.log(r_max / r_min) - 1.0
-    return min(max(a, -1.0), 1.0)
+    Parameters
+    ----------
+    work : sequence
+        The interval's work integrals in :data:`WORK_TERMS` order [J].
+    series : sequence
+        :data:`~wec_gym.physics.kernel_interface.SERIES` at the interval's end (units as
+        in ``SimulationResult``).
+    resistance : float or ndarray
+        Load resistance held [ohm].
+    time : float or ndarray
+        Time at the interval's end [s].
+    sea_state : SeaState, RegularSea or ndarray of them
+        The episode's sea state.
+    ctrl_dt : float
+        Control interval [s].
+    reward_scale : float
+        Reward per J of load energy [1/J].
 
-
-@nb.njit(cache=True)
-def _push_sample(
-    history, series, eta, resistance, sources, scales, low, high
-):  # pragma: no cover - jit
-    """Shift ``history`` up one row, fill its last row with the scaled signals, and return
-    the flat float32 observation clipped to ``[low, high]``.
-
-    ``sources[k]`` indexes ``series`` (the kernel's SERIES), or is ``SOURCE_ETA`` for the
-    elevation and ``SOURCE_RESISTANCE`` for the resistance in action units.
+    Returns
+    -------
+    reward : float or ndarray
+        The load energy times ``reward_scale``.
+    info : dict
+        The step's ``info`` (keys in the class docstring).
     """
-    n_rows = history.shape[0]
-    for i in range(n_rows - 1):
-        for k in range(history.shape[1]):
-            history[i, k] = history[i + 1, k]
-    for k in range(sources.shape[0]):
-        c = sources[k]
-        if c == SOURCE_ETA:
-            value = eta
-        elif c == SOURCE_RESISTANCE:
-            value = resistance
-        else:
-            value = series[c]
-        history[n_rows - 1, k] = value / scales[k]
-    flat = history.ravel()
-    out = np.empty(flat.shape[0], dtype=np.float32)
-    for i in range(flat.shape[0]):
-        out[i] = min(max(flat[i], low[i]), high[i])
-    return out
+    load_energy = work[LOAD_ENERGY]
+    info: dict[str, Any] = dict(zip(WORK_TERMS, work, strict=True))
+    info["mean_load_power"] = load_energy / ctrl_dt
+    info["mean_mechanical_power"] = work[PTO_WORK] / ctrl_dt
+    info["resistance"] = resistance
+    info["time"] = time
+    info["sea_state"] = sea_state
+    info["position"] = series[POSITION]
+    info["dc_voltage"] = series[DC_VOLTAGE]
+    return load_energy * reward_scale, info
 
 
 _FIELDS = tuple(EnvConfig.__dataclass_fields__)
@@ -280,11 +282,19 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         arguments = (
             self._history, series, float(eta),
             resistance_to_action(resistance, self.r_min, self.r_max), self._sources,
-            self._scales, self._low, self._high,
+            self._scales, self._low, self._high, self._obs,
         )  # fmt: skip
         if self._push is None:
-            self._push = compiled_entry(_push_sample, *arguments)
-        self._obs = self._push(*arguments)
+            self._push = compiled_entry(push_sample, *arguments)
+        self._push(*arguments)
+
+    @property
+    def observation_history(self) -> NDArray[np.float64]:
+        """The scaled samples behind the observation, shape ``(history, n)``, oldest row
+        first (unclipped; a read-only view)."""
+        view = self._history.view()
+        view.flags.writeable = False
+        return view
 
     # ------------------------------------------------------------------ Env API
     def reset(
@@ -341,23 +351,17 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         resistance = self.resistance_of(value)
         interval = sim.run_interval(self.n_substeps, resistance)
         self._sample(interval.series, interval.eta, resistance)
-        work = interval.work.tolist()
-        load_energy = work[LOAD_ENERGY]
-        info: dict[str, Any] = dict(zip(WORK_TERMS, work, strict=True))
-        info["mean_load_power"] = load_energy / self.ctrl_dt
-        info["mean_mechanical_power"] = work[PTO_WORK] / self.ctrl_dt
-        info["resistance"] = resistance
-        info["time"] = sim.time
-        info["sea_state"] = self.current_sea_state
         series = interval.series
-        info["position"] = float(series[POSITION])
-        info["dc_voltage"] = float(series[DC_VOLTAGE])
+        reward, info = interval_outcome(
+            interval.work.tolist(), series.tolist(), resistance, sim.time,
+            self.current_sea_state, self.ctrl_dt, self.reward_scale,
+        )  # fmt: skip
         if self.render_mode is not None:
             self._frames.append(
                 (sim.time, interval.eta, series[POSITION], series[DC_VOLTAGE], resistance,
                  info["mean_load_power"])
             )  # fmt: skip
-        return self._obs.copy(), load_energy * self.reward_scale, False, False, info
+        return self._obs.copy(), reward, False, False, info
 
     def render(self) -> NDArray[np.uint8] | None:
         """An RGB frame of the last minute: elevation, heave, DC voltage, resistance, power.
