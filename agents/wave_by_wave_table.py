@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import shlex
 import sys
 import time
@@ -17,20 +16,23 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import xarray as xr
-from tqdm.auto import tqdm
 
 from wec_gym.envs import EnvConfig, SeaState
-from wec_gym.optimize import SeaStateJournal, journaled_output_paths, write_netcdf_atomically
-from wec_gym.physics.checks import require_seeds
+from wec_gym.physics.checks import require_count, require_real, require_seeds
+from wec_gym.physics.netcdf import write_netcdf_atomically
+from wec_gym.sweeps import (
+    GridProgress,
+    SeaStateJournal,
+    grid_dataset,
+    journaled_output_paths,
+    sea_state_axis,
+)
 
-from .baselines import _env_config
+from .base import require_env_config
 from .wave_by_wave import (
     WAVE_BY_WAVE_TUNING_DURATION,
     WAVE_BY_WAVE_TUNING_SEEDS,
-    _count,
-    _real,
     tune_wave_by_wave_agent,
 )
 
@@ -83,19 +85,6 @@ def _table_settings(
     return canonical
 
 
-def _grid_axis(name: str, values: Any, unit: str) -> list[float]:
-    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
-        raise ValueError(
-            f"{name} must be a sequence of distinct values > 0 {unit}; got {values!r}"
-        )
-    axis = [_real(f"{name}[{i}]", v, 1e-9, math.inf, unit) for i, v in enumerate(values)]
-    if not axis or len(set(axis)) != len(axis):
-        raise ValueError(
-            f"{name} must hold distinct values > 0 {unit}, at least one; got {values!r}"
-        )
-    return axis
-
-
 def tune_wave_by_wave_table(
     Hs: Sequence[float] = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0),
     Tp: Sequence[float] = (4.0, 6.0, 8.0, 10.0, 12.0),
@@ -123,7 +112,8 @@ def tune_wave_by_wave_table(
     Parameters
     ----------
     Hs, Tp : sequence of float
-        Significant wave heights [m] and peak periods [s] of the grid, distinct, > 0.
+        Significant wave heights [m] and peak periods [s] of the grid: non-empty,
+        finite, > 0 and distinct (:func:`wec_gym.sweeps.sea_state_axis`).
     seeds : sequence of int
         Training wave seeds of every tuning [-].
     duration : float
@@ -151,16 +141,16 @@ def tune_wave_by_wave_table(
         ``R0``, ``k``, ``phi``, ``P_law``, ``R_constant``, ``P_constant`` and
         ``n_episodes`` over ``(Hs, Tp)``, with units, and the settings in ``attrs``.
     """
-    hs_values = _grid_axis("Hs", Hs, "m")
-    tp_values = _grid_axis("Tp", Tp, "s")
+    hs_values = sea_state_axis("Hs", Hs, "significant wave height", "m")
+    tp_values = sea_state_axis("Tp", Tp, "peak period", "s")
     seed_values = require_seeds("seeds", seeds)
-    base = _env_config(env_config, "tune_wave_by_wave_table")
+    base = require_env_config(env_config, "tune_wave_by_wave_table")
     try:
         base = base.replace(observations=TABLE_OBSERVATIONS, history=1, episode_duration=duration)
     except (TypeError, ValueError) as error:
         raise ValueError(f"duration = {duration!r} does not fit env_config: {error}") from None
-    max_evaluations = _count("max_evaluations", max_evaluations, 4)
-    tol = _real("tol", tol, 1e-6, 0.5, "[-]")
+    max_evaluations = require_count("max_evaluations", max_evaluations, 4)
+    tol = require_real("tol", tol, 1e-6, 0.5, "[-]")
     configs = {}
     for h in hs_values:  # every sea state of the grid, checked before any is tuned
         for t in tp_values:
@@ -180,39 +170,24 @@ def tune_wave_by_wave_table(
             journal_path, settings, kind=_JOURNAL_KIND, fields=("Hs", "Tp", *_TABLE_VARIABLES)
         )
         done = journal.resume()
-    todo = [point for point in configs if point not in done]
-    with tqdm(total=len(configs), initial=len(configs) - len(todo), disable=not progress,
-              desc="sea states", unit="state") as bar:  # fmt: skip
-        for h, t in todo:
+    with GridProgress(list(configs), done, journal, progress) as run:
+        for h, t in run.todo:
             t0 = time.perf_counter()
             agent, history = tune_wave_by_wave_agent(
                 configs[(h, t)], seed_values, max_evaluations=max_evaluations, tol=tol
             )
             constant = max((e for e in history if e[1] == 0.0), key=lambda e: e[3])
-            row = {
+            run.record({
                 "Hs": h, "Tp": t, "R0": agent.R0, "k": agent.k, "phi": agent.phi,
                 "P_law": max(e[3] for e in history), "R_constant": constant[0],
                 "P_constant": constant[3], "n_episodes": len(history) * len(seed_values),
                 "wall_time": time.perf_counter() - t0,
-            }  # fmt: skip
-            done[(h, t)] = row
-            if journal is not None:
-                journal.append(row)
-            bar.update()
-    data = {
-        name: (
-            ("Hs", "Tp"),
-            np.array([[done[(h, t)][name] for t in tp_values] for h in hs_values]),
-            {"units": units, "long_name": long_name},
-        )
-        for name, (units, long_name) in _TABLE_VARIABLES.items()
-    }
-    ds = xr.Dataset(
-        data,
-        coords={
-            "Hs": ("Hs", hs_values, {"units": "m", "long_name": "significant wave height"}),
-            "Tp": ("Tp", tp_values, {"units": "s", "long_name": "peak period"}),
-        },
+            })  # fmt: skip
+    ds = grid_dataset(
+        done,
+        hs_values,
+        tp_values,
+        _TABLE_VARIABLES,
         attrs={
             "title": "wave-by-wave resistor law R = R0 exp(k sin(2 theta + phi)), "
             "theta = atan2(-v / omega_p, z), omega_p = 2 pi / Tp, tuned per sea state",

@@ -7,14 +7,11 @@ import pytest
 import xarray as xr
 
 import wec_gym as wg
-from wec_gym.optimize import (
-    NonUnimodalWarning,
-    golden_section_maximum,
-    optimize_load,
-    plot_history,
-    sweep_sea_states,
-    wave_power,
-)
+from wec_gym.optimize import optimize_load
+from wec_gym.physics.waves import wave_power
+from wec_gym.plotting import plot_history
+from wec_gym.search import NonUnimodalWarning, golden_section_maximum
+from wec_gym.sweeps import sweep_sea_states
 
 
 def test_golden_section_agrees_with_dense_grid_on_a_smooth_function():
@@ -102,15 +99,52 @@ def test_history_figure(paper_config, tmp_path):
 
 
 def test_wave_power_is_the_one_of_the_waves_module():
+    from wec_gym import optimize
     from wec_gym.physics import waves
 
-    assert wave_power is waves.wave_power
+    assert optimize.wave_power is wave_power is waves.wave_power
+
+
+def test_the_old_import_paths_still_work_for_one_release():
+    """The names that left wec_gym.optimize and wec_gym.distributed are the same objects."""
+    import subprocess
+    import sys
+
+    from wec_gym import distributed, optimize, plotting, ray_cluster, search, sweeps
+    from wec_gym.physics import netcdf
+    from wec_gym.sweeps import ray_tasks
+
+    moved = {
+        optimize: {
+            sweeps: ("sweep_sea_states", "SeaStateJournal", "journaled_output_paths",
+                     "sweep_settings", "TruncatedJournalWarning", "JOURNAL_FORMAT",
+                     "JOURNAL_KIND", "SWEEP_N_GRID", "SWEEP_BACKENDS"),
+            plotting: ("plot_history", "plot_sweep"),
+            search: ("golden_section_maximum", "SearchResult", "NonUnimodalWarning"),
+            netcdf: ("write_netcdf_atomically",),
+        },
+        distributed: {
+            ray_cluster: ("INSTALL_HINT", "RayNotInstalledError", "check_address", "init_ray",
+                          "require_ray"),
+            ray_tasks: ("run_sweep_jobs", "SWEEP_MAX_RETRIES"),
+        },
+    }  # fmt: skip
+    for old, homes in moved.items():
+        for home, names in homes.items():
+            for name in names:
+                assert getattr(old, name) is getattr(home, name), (old.__name__, name)
+    with pytest.raises(AttributeError, match="no attribute 'no_such_name'"):
+        optimize.no_such_name  # noqa: B018
+    code = "from wec_gym.optimize import *; from wec_gym.distributed import *"
+    for first in ("wec_gym.optimize", "wec_gym.sweeps", "wec_gym.distributed"):
+        done = subprocess.run([sys.executable, "-c", f"import {first}; {code}"],
+                              capture_output=True, text=True)  # fmt: skip
+        assert done.returncode == 0, done.stderr
 
 
 def test_default_bounds_are_the_shared_resistance_range():
     import inspect
 
-    from wec_gym.optimize import sweep_sea_states
     from wec_gym.physics.constants import DEFAULT_RESISTANCE_RANGE
 
     for function in (optimize_load, sweep_sea_states):
@@ -127,8 +161,8 @@ import numpy as np
 import xarray as xr
 
 matplotlib.use("svg")  # a user's choice, not Agg
-from wec_gym.optimize import LoadOptimum, plot_history, plot_sweep
-from wec_gym.plotting import plot_time_series
+from wec_gym.optimize import LoadOptimum
+from wec_gym.plotting import plot_history, plot_sweep, plot_time_series
 
 out = sys.argv[1]
 opt = LoadOptimum(R=3.0, power=2e3, mechanical_power=3e3, history=[(1.0, 1e3), (3.0, 2e3)],

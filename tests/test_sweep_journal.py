@@ -17,8 +17,14 @@ import pytest
 import xarray as xr
 
 import wec_gym as wg
-from wec_gym import optimize
-from wec_gym.optimize import TruncatedJournalWarning, sweep_sea_states, sweep_settings
+from wec_gym.sweeps import (
+    JOURNAL_FORMAT,
+    JOURNAL_KIND,
+    TruncatedJournalWarning,
+    pool,
+    sweep_sea_states,
+    sweep_settings,
+)
 
 #: A 2 x 2 grid cheap enough to sweep several times (about 0.5 s per sea state).
 SWEEP = dict(
@@ -36,7 +42,7 @@ HAS_PROC = Path("/proc/self/stat").exists()
 SWEEP_SCRIPT = """
 import json, signal, sys
 import wec_gym as wg
-from wec_gym.optimize import sweep_sea_states
+from wec_gym.sweeps import sweep_sea_states
 signal.signal(signal.SIGINT, signal.default_int_handler)  # also when started in background
 sweep_sea_states(wg.WECConfig.paper(), output=sys.argv[1], **json.loads(sys.argv[2]))
 """
@@ -55,7 +61,7 @@ def read_records(journal):
 
 def rows_of(journal):
     header, *rows = read_records(journal)
-    assert header["journal"] == optimize.JOURNAL_KIND
+    assert header["journal"] == JOURNAL_KIND
     return rows
 
 
@@ -81,7 +87,7 @@ def no_pool(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("the sweep started computing")
 
-    monkeypatch.setattr(optimize, "ProcessPoolExecutor", refuse)
+    monkeypatch.setattr(pool, "ProcessPoolExecutor", refuse)
 
 
 def copy_journal(reference, tmp_path):
@@ -98,7 +104,7 @@ def assert_same_sweep(ds, reference_ds):
 def test_journal_header_records_the_settings_and_one_row_per_sea_state(reference):
     ds, journal = reference
     header, *rows = read_records(journal)
-    assert header["format"] == optimize.JOURNAL_FORMAT
+    assert header["format"] == JOURNAL_FORMAT
     assert header["settings"] == base_settings(wg.WECConfig.paper())
     assert header["settings"]["wec_gym_version"] == wg.__version__
     assert sorted((r["Hs"], r["Tp"]) for r in rows) == [
@@ -150,7 +156,7 @@ def test_a_rerun_with_other_settings_is_refused(name, reference, tmp_path, no_po
     config, _ = arguments(before)
     settings = base_settings(config, **{k: v for k, v in before.items() if k != "load"})
     out = tmp_path / "sweep.nc"
-    header = {"journal": optimize.JOURNAL_KIND, "format": 1, "settings": settings}
+    header = {"journal": JOURNAL_KIND, "format": 1, "settings": settings}
     rows = reference[1].read_text().splitlines()[1:]
     journal_of(out).write_text("\n".join([json.dumps(header), *rows]) + "\n")
     text = journal_of(out).read_text()
@@ -326,10 +332,10 @@ def test_no_worker_survives_a_killed_sweep_and_the_sweep_resumes(reference, tmp_
 
 
 def test_a_worker_watch_sees_a_live_and_a_gone_process():
-    assert optimize._process_alive(os.getpid())
+    assert pool.process_alive(os.getpid())
     done = subprocess.Popen([sys.executable, "-c", "pass"])
     done.wait()
-    assert not optimize._process_alive(done.pid)
+    assert not pool.process_alive(done.pid)
 
 
 # --------------------------------------------------- checked before computing

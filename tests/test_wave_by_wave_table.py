@@ -39,7 +39,7 @@ def test_table_generator_journals_and_resumes(tmp_path, monkeypatch):
 def test_table_generator_bad_arguments(tmp_path):
     with pytest.raises(ValueError, match="Hs"):
         tune_wave_by_wave_table((), (6.0,), progress=False)
-    with pytest.raises(ValueError, match=r"Tp\[0\] must be"):
+    with pytest.raises(ValueError, match=r"Tp\[0\] = -6.0 is not a peak period"):
         tune_wave_by_wave_table((1.0,), (-6.0,), progress=False)
     with pytest.raises(ValueError, match="sea state"):
         tune_wave_by_wave_table((1.0,), (100.0,), progress=False)

@@ -13,9 +13,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    import xarray as xr
+
+    from .optimize import LoadOptimum
     from .physics.simulator import SimulationResult
 
-__all__ = ["plot_time_series"]
+__all__ = ["plot_history", "plot_sweep", "plot_time_series"]
 
 
 def plot_time_series(result: SimulationResult, path: str | Path, title: str = "") -> Path:
@@ -163,4 +166,92 @@ def plot_benchmark_traces(result: BenchmarkResult, path: str | Path) -> Path:
     first = result.traces[0]
     axes[0].set_title(f"{first.sea_state}, seed {first.seed}")
     canvas.print_png(str(path))
+    return path
+
+
+def plot_history(optimum: LoadOptimum, path: str | Path, title: str = "") -> Path:
+    """Power and resistance per evaluation, as the seed study's Fig. 11; saved as PNG.
+
+    Drawn on its own :class:`matplotlib.figure.Figure`: the user's matplotlib backend
+    and pyplot state are left alone.
+
+    Parameters
+    ----------
+    optimum : LoadOptimum
+        A finished search.
+    path : str or Path
+        Output PNG file.
+    title : str
+        Figure title; default the optimum.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.figure import Figure
+
+    r = np.array([h[0] for h in optimum.history])
+    p = np.array([h[1] for h in optimum.history])
+    it = np.arange(1, r.size + 1)
+    fig = Figure(figsize=(7, 5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    axes[0].plot(it, p / 1e3, "o-")
+    axes[0].axhline(optimum.power / 1e3, color="k", ls="--", lw=1)
+    axes[0].set_ylabel("mean load power [kW]")
+    axes[1].semilogy(it, r, "s-", color="tab:green")
+    axes[1].axhline(optimum.R, color="k", ls="--", lw=1)
+    axes[1].set_ylabel("resistance R [Ω]")
+    axes[1].set_xlabel("evaluation")
+    axes[0].set_title(title or f"R_opt = {optimum.R:.3g} Ω, P = {optimum.power / 1e3:.3g} kW")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def plot_sweep(ds: xr.Dataset, path: str | Path) -> Path:
+    """Heat maps of R_opt, P_opt and the efficiency over (Hs, Tp); saved as PNG.
+
+    Drawn on its own :class:`matplotlib.figure.Figure`: the user's matplotlib backend
+    and pyplot state are left alone.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result of :func:`wec_gym.sweeps.sweep_sea_states`.
+    path : str or Path
+        Output PNG file.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(13, 4), layout="constrained")
+    axes = fig.subplots(1, 3)
+    for ax, name, scale, label, cmap in [
+        (axes[0], "R_opt", 1.0, "R_opt [Ω]", "viridis"),
+        (axes[1], "P_opt", 1e-3, "P_opt [kW]", "magma"),
+        (axes[2], "efficiency", 1.0, "load / mechanical [-]", "cividis"),
+    ]:
+        mesh = ax.pcolormesh(ds["Tp"], ds["Hs"], ds[name] * scale, shading="nearest", cmap=cmap)
+        for i, h in enumerate(ds["Hs"].values):
+            for j, t in enumerate(ds["Tp"].values):
+                ax.text(
+                    t,
+                    h,
+                    f"{float(ds[name][i, j]) * scale:.3g}",
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="w",
+                )
+        fig.colorbar(mesh, ax=ax, label=label)
+        ax.set_xlabel("Tp [s]")
+        ax.set_ylabel("Hs [m]")
+    fig.suptitle(f"Optimal constant load per sea state ({ds.attrs.get('spectrum', '')})")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
     return path

@@ -32,7 +32,6 @@ with :func:`register_radiation_fit`; this module imports neither it nor
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -44,6 +43,8 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
+
+from .netcdf import write_netcdf_atomically
 
 __all__ = [
     "DEFAULT_DATASET",
@@ -177,12 +178,13 @@ def _check_attrs(attrs: Mapping[str, Any]) -> None:
 
 
 def write_hydro_netcdf(data: HydroData | xr.Dataset, path: str | Path) -> Path:
-    """Write hydrodynamic data as netCDF3: the one file writer of the package.
+    """Write hydrodynamic data as netCDF3 with the package's one netCDF writer.
 
     The complex ``excitation`` is stored as float64 with dims ``("omega", "complex")``,
     coordinate ``complex = ["re", "im"]`` (netCDF3 has no complex type). The file is
-    written beside its destination and then renamed, so an interrupted write leaves no
-    truncated file.
+    written beside its destination and then renamed
+    (:func:`~wec_gym.physics.netcdf.write_netcdf_atomically`), so an interrupted write
+    leaves no truncated file.
 
     Parameters
     ----------
@@ -209,15 +211,7 @@ def write_hydro_netcdf(data: HydroData | xr.Dataset, path: str | Path) -> Path:
     split = xr.concat([exc.real, exc.imag], dim="complex").transpose("omega", "complex")
     split = split.assign_coords(complex=["re", "im"]).astype(np.float64)
     split.attrs = dict(exc.attrs)
-    out = ds.assign(excitation=split)
-    path = Path(path)
-    partial = path.with_name(path.name + ".part")
-    try:
-        out.to_netcdf(partial, engine="scipy", format="NETCDF3_64BIT")
-        os.replace(partial, path)
-    finally:
-        partial.unlink(missing_ok=True)
-    return path
+    return write_netcdf_atomically(ds.assign(excitation=split), path)
 
 
 def read_hydro_netcdf(path: str | Path) -> xr.Dataset:
