@@ -10,6 +10,7 @@ import pytest
 import wec_gym as wg
 import wec_gym.physics
 from wec_gym.physics.radiation import (
+    default_radiation_state_space,
     fit_radiation_state_space,
     impulse_response,
     kramers_kronig_added_mass,
@@ -74,16 +75,30 @@ def test_dispersion_relation():
     assert wec_gym.physics.wavenumber is wavenumber
 
 
-def test_radiation_state_space_is_the_default_fit_cached_and_pickled(hydro):
-    """The property gives the default fit once per instance; a pickle carries it along."""
-    ss = hydro.radiation_state_space
-    assert hydro.radiation_state_space is ss
+def test_the_default_radiation_fit_is_cached_and_pickled_with_the_data(hydro, monkeypatch):
+    """The default fit is fit_radiation_state_space's, once per instance; a pickle carries it."""
+    from wec_gym.physics import radiation
+
+    ss = default_radiation_state_space(hydro)
+    assert default_radiation_state_space(hydro) is ss
     fresh = fit_radiation_state_space(hydro)
     assert ss.order == fresh.order
     np.testing.assert_allclose(ss.transfer(hydro.omega), fresh.transfer(hydro.omega))
+    for name in ("A", "B", "C"):  # the same fit, called explicitly: the same numbers
+        np.testing.assert_array_equal(getattr(ss, name), getattr(fresh, name))
     copy = pickle.loads(pickle.dumps(hydro))
-    assert "radiation_state_space" in vars(copy)
-    np.testing.assert_array_equal(copy.radiation_state_space.A, ss.A)
+    monkeypatch.setattr(radiation, "fit_radiation_state_space", None)  # no second fit
+    np.testing.assert_array_equal(default_radiation_state_space(copy).A, ss.A)
+    assert copy.cached("radiation_state_space", None) is default_radiation_state_space(copy)
+
+
+def test_cached_computes_once_per_key(hydro):
+    data = wg.HydroData.from_xarray(hydro.to_xarray())
+    calls = []
+    first = data.cached("test", lambda h: calls.append(h) or len(calls))
+    assert data.cached("test", lambda h: calls.append(h) or len(calls)) == first == 1
+    assert calls == [data]
+    assert not hasattr(data, "radiation_state_space")  # nothing installed by imports
 
 
 def test_haskind_capture_width_bound(hydro):
@@ -189,14 +204,3 @@ def test_invalid_data_is_rejected(hydro):
             hydrostatic_stiffness=hydro.hydrostatic_stiffness,
             displaced_mass=hydro.displaced_mass,
         )
-
-
-def test_radiation_state_space_needs_the_registered_fit(hydro, monkeypatch):
-    from wec_gym.physics import hydro as hydro_module
-
-    monkeypatch.setattr(hydro_module, "_radiation_fit", None)
-    fresh = wg.HydroData.from_xarray(hydro.to_xarray())
-    with pytest.raises(RuntimeError, match=r"wec_gym\.physics\.radiation"):
-        _ = fresh.radiation_state_space
-    with pytest.raises(TypeError, match="fit must be callable"):
-        hydro_module.register_radiation_fit(None)  # type: ignore[arg-type]

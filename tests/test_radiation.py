@@ -5,6 +5,7 @@ import pytest
 
 from wec_gym.physics.radiation import (
     _real_modal_form,
+    default_radiation_state_space,
     fit_radiation_state_space,
     impulse_response,
 )
@@ -33,7 +34,7 @@ def test_tighter_tolerance_needs_no_lower_order(hydro):
 
 def test_state_space_impulse_response_matches_k(hydro):
     """C exp(A t) B follows K(t) within 2 % of K(0) over 0-30 s."""
-    ss = hydro.radiation_state_space
+    ss = default_radiation_state_space(hydro)
     t = np.linspace(0.0, 30.0, 601)
     k = impulse_response(hydro, t)
     assert np.max(np.abs(ss.impulse_response(t) - k)) < 0.02 * abs(k[0])

@@ -7,6 +7,7 @@ from scipy.optimize import curve_fit
 
 import wec_gym as wg
 from wec_gym.physics.frequency_domain import heave_response, optimal_passive_damping
+from wec_gym.physics.radiation import default_radiation_state_space
 
 REGULAR_CASES = [(w, c) for w in (0.5, 0.8, 1.2, 2.0, 3.0) for c in (1.0e4, 4.0e4, 1.2e5)]
 
@@ -50,7 +51,7 @@ def test_optimal_passive_damping_maximises_time_domain_power(paper_config):
 
 def linear_system_matrix(config, damping):
     """Matrix of y' = S y for y = [z, v, x] in calm water."""
-    ss = config.hydro.radiation_state_space
+    ss = default_radiation_state_space(config.hydro)
     n = ss.order
     inertia, k_h = config.inertia, config.buoy.hydrostatic_stiffness
     s = np.zeros((2 + n, 2 + n))
@@ -196,6 +197,43 @@ def test_bad_configuration_raises(factory, match):
 def test_bad_simulation_arguments_raise(paper_config, kwargs, match):
     with pytest.raises(ValueError, match=match):
         wg.simulate(paper_config, wg.RegularWave(0.4, 0.8), **kwargs)
+
+
+def test_a_duration_of_whole_wave_periods_runs_the_nearest_whole_steps(paper_config):
+    """20 periods of the seed study's regular wave: not a whole number of 1 ms steps.
+
+    The run is the nearest whole number of steps, within dt / 2 of the request, states
+    that duration, and is the very run asked for with that whole duration.
+    """
+    wave = wg.RegularWave(amplitude=0.4, omega=0.8)
+    duration = 20 * 2 * np.pi / wave.omega
+    dt = 1e-3
+    assert abs(duration / dt - round(duration / dt)) > 1e-3  # not whole: once refused
+    res = wg.simulate(paper_config, wave, duration=duration, dt=dt, record_dt=0.01)
+    assert abs(res.duration - duration) <= dt / 2
+    assert res.duration == round(duration / dt) * dt
+    assert duration - 0.01 < res.time[-1] <= res.duration + 1e-9  # last whole record
+    whole = wg.simulate(paper_config, wave, duration=res.duration, dt=dt, record_dt=0.01)
+    np.testing.assert_array_equal(res.time, whole.time)
+    np.testing.assert_array_equal(res.position, whole.position)
+    assert res.mean_power("load", t_start=5 * 2 * np.pi / wave.omega) > 0
+
+
+def test_a_whole_duration_is_run_as_given(paper_config):
+    res = wg.simulate(paper_config, wg.RegularWave(0.4, 0.8), duration=10.0, record_dt=0.1)
+    assert res.duration == 10.0 and res.time[-1] == pytest.approx(10.0, abs=1e-12)
+    assert res.time.size == 101
+
+
+@pytest.mark.parametrize("duration", [4e-4, 0.0, float("nan"), -1e-3])
+def test_a_duration_of_no_whole_step_is_refused(paper_config, duration):
+    with pytest.raises(ValueError, match=r"^duration must be"):
+        wg.simulate(paper_config, wg.RegularWave(0.4, 0.8), duration=duration, dt=1e-3)
+
+
+def test_a_duration_shorter_than_half_a_step_says_so(paper_config):
+    with pytest.raises(ValueError, match=r"at least one time step dt = 0\.001 s .* 0\.4 steps"):
+        wg.simulate(paper_config, wg.RegularWave(0.4, 0.8), duration=4e-4, dt=1e-3)
 
 
 def test_wave_outside_hydro_range_raises(paper_config):

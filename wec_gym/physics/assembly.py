@@ -21,7 +21,11 @@ from .kernel_interface import (
     PTOParameters,
     RadiationParameters,
 )
-from .radiation import RadiationStateSpace, fit_radiation_state_space
+from .radiation import (
+    RadiationStateSpace,
+    default_radiation_state_space,
+    fit_radiation_state_space,
+)
 
 __all__ = ["plant_model", "radiation_model"]
 
@@ -30,7 +34,7 @@ def radiation_model(config: WECConfig) -> RadiationStateSpace:
     """The state-space radiation memory of ``config`` (the cached default fit when the
     fit settings are the defaults)."""
     if config.radiation == type(config.radiation)():
-        return config.hydro.radiation_state_space
+        return default_radiation_state_space(config.hydro)
     return fit_radiation_state_space(
         config.hydro, config.radiation.fit_tolerance, config.radiation.max_order
     )

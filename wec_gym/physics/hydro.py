@@ -24,10 +24,10 @@ complex; a file is netCDF3 (64-bit offsets, written with scipy), which has no co
 type, so there ``excitation`` is float64 with dims ``("omega", "complex")`` and the
 coordinate ``complex = ["re", "im"]``.
 
-The state-space radiation model (:attr:`HydroData.radiation_state_space`) is fitted by
-:mod:`wec_gym.physics.radiation`, which builds on this module and installs its fit here
-with :func:`register_radiation_fit`; this module imports neither it nor
-:mod:`wec_gym.physics.bem`.
+The state-space radiation model is fitted by :mod:`wec_gym.physics.radiation`, which
+builds on this module (:func:`~wec_gym.physics.radiation.default_radiation_state_space`
+keeps its default fit with the data, :meth:`HydroData.cached`); this module imports
+neither it nor :mod:`wec_gym.physics.bem`.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import xarray as xr
@@ -51,11 +51,11 @@ __all__ = [
     "HydroData",
     "hydro_dataset",
     "read_hydro_netcdf",
-    "register_radiation_fit",
     "write_hydro_netcdf",
 ]
 
 FloatArray = NDArray[np.float64]
+Derived = TypeVar("Derived")
 
 #: File name of the shipped dataset for the seed study's buoy (D 4 m, draft 0.5 m, h 20 m).
 DEFAULT_DATASET = "cylinder_d4m_draft0.5m_depth20m.nc"
@@ -80,28 +80,6 @@ _VARIABLES: dict[str, dict[str, str]] = {
 }
 _FREQUENCY_VARIABLES = ("added_mass", "radiation_damping", "excitation")
 _SCALARS = ("added_mass_inf", "hydrostatic_stiffness", "displaced_mass")
-
-#: The fit behind :attr:`HydroData.radiation_state_space`, installed by
-#: :mod:`wec_gym.physics.radiation` (see :func:`register_radiation_fit`).
-_radiation_fit: Callable[[HydroData], Any] | None = None
-
-
-def register_radiation_fit(fit: Callable[[HydroData], Any]) -> None:
-    """Install the function that fits :attr:`HydroData.radiation_state_space`.
-
-    :mod:`wec_gym.physics.radiation` installs its ``fit_radiation_state_space`` (with the
-    default tolerance) when it is imported, which ``import wec_gym.physics`` does; the
-    data layer therefore never imports the radiation layer.
-
-    Parameters
-    ----------
-    fit : callable
-        ``fit(hydro) -> RadiationStateSpace``.
-    """
-    if not callable(fit):
-        raise TypeError(f"fit must be callable; got {type(fit).__name__}")
-    global _radiation_fit
-    _radiation_fit = fit
 
 
 def hydro_dataset(
@@ -465,19 +443,25 @@ class HydroData:
         s = self._splines
         return np.asarray(s["excitation_re"](w) + 1j * s["excitation_im"](w))
 
-    @cached_property
-    def radiation_state_space(self) -> Any:
-        """State-space radiation model fitted with the default tolerance (cached).
+    def cached(self, key: str, compute: Callable[[HydroData], Derived]) -> Derived:
+        """``compute(self)``, computed on the first call with ``key`` and then kept.
 
-        A :class:`wec_gym.physics.radiation.RadiationStateSpace`, the result of
-        ``fit_radiation_state_space(self)``, computed once per instance (and pickled with
-        it).
+        For models derived from the data alone, such as the default radiation fit
+        (:func:`wec_gym.physics.radiation.default_radiation_state_space`): they are
+        computed once per instance and pickled with it, so that worker processes do not
+        compute them again. The caller names what it computes; nothing is registered.
+
+        Parameters
+        ----------
+        key : str
+            Name of the derived model.
+        compute : callable
+            ``compute(hydro)``, called once for ``key``.
         """
-        if _radiation_fit is None:
-            raise RuntimeError(
-                "no radiation fit is registered; import wec_gym.physics.radiation first"
-            )
-        return _radiation_fit(self)
+        store: dict[str, Any] = self.__dict__.setdefault("_derived", {})
+        if key not in store:
+            store[key] = compute(self)
+        return store[key]
 
 
 def _load_default() -> HydroData:

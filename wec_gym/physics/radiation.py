@@ -13,10 +13,10 @@ replaces the convolution at O(order) cost per step. It is realised from samples 
 mapped to continuous time through the matrix logarithm, and its order is the smallest
 that fits both ``B(omega)`` and ``A(omega) - A_inf`` within the stated tolerance.
 
-This module builds on :mod:`wec_gym.physics.hydro` and installs
-:func:`fit_radiation_state_space` there as the fit behind
-:attr:`~wec_gym.physics.hydro.HydroData.radiation_state_space` (the data layer does not
-import this one).
+This module builds on :mod:`wec_gym.physics.hydro` (the data layer does not import it).
+:func:`default_radiation_state_space` is the default fit, computed once per
+:class:`~wec_gym.physics.hydro.HydroData` and kept with it; the assembly of the kernel's
+inputs calls it (or :func:`fit_radiation_state_space` for other settings).
 """
 
 from __future__ import annotations
@@ -28,10 +28,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
-from .hydro import HydroData, register_radiation_fit
+from .hydro import HydroData
 
 __all__ = [
     "RadiationStateSpace",
+    "default_radiation_state_space",
     "fit_radiation_state_space",
     "impulse_response",
     "kramers_kronig_added_mass",
@@ -312,4 +313,19 @@ def fit_radiation_state_space(
     return best
 
 
-register_radiation_fit(fit_radiation_state_space)
+def default_radiation_state_space(hydro: HydroData) -> RadiationStateSpace:
+    """``fit_radiation_state_space(hydro)`` with the default settings, fitted once per dataset.
+
+    The fit is kept with ``hydro`` (:meth:`~wec_gym.physics.hydro.HydroData.cached`) and
+    pickled with it, so that every simulator built on the same ``HydroData``, in this
+    process or in a worker that received it, shares one fit.
+
+    Parameters
+    ----------
+    hydro : HydroData
+
+    Returns
+    -------
+    RadiationStateSpace
+    """
+    return hydro.cached("radiation_state_space", fit_radiation_state_space)

@@ -117,6 +117,19 @@ class SimulationResult:
         raise AttributeError(name)
 
     @property
+    def duration(self) -> float:
+        """Simulated time [s]: the run's whole number of steps times ``dt``.
+
+        :func:`~wec_gym.physics.simulator.simulate` rounds the duration asked for to whole
+        steps and records the result in ``attrs["duration"]``; ``time[-1]``, the last
+        record, is earlier when the run is not a whole number of record intervals. A
+        result without that attribute (built by hand) reports ``time[-1]``.
+        """
+        if "duration" in self.attrs:
+            return float(self.attrs["duration"])  # type: ignore[arg-type]
+        return float(self.time[-1])
+
+    @property
     def eta(self) -> FloatArray:
         """Wave elevation at the buoy axis [m]."""
         return self.series["eta"]

@@ -127,11 +127,28 @@ class PrescribedMotion:
         )
 
 
-def _check_step(duration: float, dt: float, record_dt: float | None) -> int:
+def _check_step(duration: float, dt: float) -> None:
     require_time_step("dt", dt)
     require_in_range("duration", duration, 0.0, 1e6, unit="s")
     steps_per_interval("duration", duration, "dt", dt)
-    return 1 if record_dt is None else steps_per_interval("record_dt", record_dt, "dt", dt)
+
+
+def _steps_in(duration: float, dt: float) -> int:
+    """The whole number of steps ``dt`` nearest to ``duration``; ValueError if that is 0.
+
+    ``simulate(config, wave, duration=20 * 2 * np.pi / omega)`` (twenty wave periods)
+    runs the nearest whole number of steps, within ``dt / 2`` of the request; a duration
+    that already is a whole number of steps runs exactly that number.
+    """
+    require_time_step("dt", dt)
+    require_in_range("duration", duration, 0.0, 1e6, unit="s")
+    n_steps = round(duration / dt)
+    if n_steps < 1:
+        raise ValueError(
+            f"duration must be at least one time step dt = {dt:g} s (it is rounded to the "
+            f"nearest whole number of steps); got {duration!r} s = {duration / dt:.6g} steps"
+        )
+    return n_steps
 
 
 _SCHEDULE_FORMS = (
@@ -288,7 +305,7 @@ class Simulator:
                 "wave must be a Wave (RegularWave, IrregularWave, ...), a PrescribedMotion "
                 f"or None for calm water; got {wave!r}"
             )
-        _check_step(max(horizon, dt), dt, None)
+        _check_step(max(horizon, dt), dt)
         if backend not in ("numba", "python"):
             raise ValueError(f"backend must be 'numba' or 'python'; got {backend!r}")
         require_in_range("horizon", horizon, 0.0, 1e6, unit="s")
@@ -578,7 +595,9 @@ def simulate(
         Incident wave; a prescribed translator motion (no hydrodynamics); or ``None`` for
         calm water (free decay from ``initial_position``).
     duration : float
-        Simulated time [s].
+        Simulated time [s], rounded to the nearest whole number of steps ``dt`` (at least
+        one): the run lasts ``round(duration / dt) * dt``, within ``dt / 2`` of the
+        request, and :attr:`SimulationResult.duration` states it.
     dt : float
         Fixed integration step [s].
     resistance : float, array or callable, optional
@@ -588,6 +607,8 @@ def simulate(
         Cosine ramp of the wave at the start [s]; default two peak periods.
     record_dt : float, optional
         Spacing of the recorded samples [s], a whole multiple of ``dt``; default ``dt``.
+        The last record is the last multiple of ``record_dt`` within the run: the
+        simulated duration need not be a whole number of record intervals.
     initial_position, initial_velocity : float
         State at ``t = 0`` [m, m/s].
     rng : numpy.random.Generator, optional
@@ -605,10 +626,10 @@ def simulate(
     """
     if not isinstance(config, WECConfig):
         raise TypeError(f"config must be a WECConfig; got {type(config).__name__}")
-    record_every = _check_step(duration, dt, record_dt)
+    n_steps = _steps_in(duration, dt)
+    record_every = 1 if record_dt is None else steps_per_interval("record_dt", record_dt, "dt", dt)
     if radiation not in ("state-space", "convolution"):
         raise ValueError(f"radiation must be 'state-space' or 'convolution'; got {radiation!r}")
-    n_steps = round(duration / dt)
     t_end = n_steps * dt
     r_schedule = _resistance_schedule(resistance, config, n_steps, dt)
     sim = Simulator(
