@@ -9,27 +9,27 @@ policies and baselines alike, in one env or a vector env of subprocesses. Action
 the env's log-mapped resistance in [-1, 1]. Each controller is built for an
 :class:`~wec_gym.envs.EnvConfig` and reads its signals where that config's
 observation layout puts them.
+
+The tables the table agents read (:class:`~agents.tables.OptimalResistanceTable`,
+:class:`~agents.tables.SeaStateInterpolator`) live in :mod:`agents.tables`; they are
+re-exported here for one release.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from importlib import resources
-from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
-import xarray as xr
 from numpy.typing import NDArray
-from scipy.interpolate import RegularGridInterpolator
 
 from wec_gym.control import ConstantResistance
 from wec_gym.envs import EnvConfig, RegularSea, SeaState, SeaStateDistribution, WaveToWireEnv
 from wec_gym.evaluation import evaluate
-from wec_gym.optimize import golden_section_maximum, optimize_load
+from wec_gym.optimize import optimize_load
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
+from wec_gym.search import golden_section_maximum
 
 from .base import (
     BatchPredictor,
@@ -38,9 +38,8 @@ from .base import (
     observed_sea_state,
     require_env_config,
 )
-
-#: Transitional alias of :func:`~wec_gym.control.require_env_config`.
-_env_config = require_env_config
+from .tables import DEFAULT_TABLE as DEFAULT_TABLE
+from .tables import OptimalResistanceTable, SeaStateInterpolator
 
 __all__ = [
     "ConstantLoadAgent",
@@ -53,96 +52,12 @@ __all__ = [
     "tune_switching_agent",
 ]
 
-#: File name of the shipped optimal-load table (in ``wec_gym/data``).
-DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
-
 
 def _positive(name: str, value: Any) -> float:
     v = float(value)
     if not (math.isfinite(v) and v > 0.0):
         raise ValueError(f"{name} must be a finite time > 0 s; got {value!r}")
     return v
-
-
-class SeaStateInterpolator:
-    """Bilinear interpolation of values over a grid of sea states (Hs [m], Tp [s]).
-
-    Sea states outside the grid take the nearest edge; an axis of one point holds its
-    values along that axis. The tables of :class:`OptimalResistanceTable` and
-    :class:`~agents.wave_by_wave.WaveByWaveTable` interpolate through it.
-
-    Parameters
-    ----------
-    Hs, Tp : ndarray
-        The grid's significant wave heights [m] and peak periods [s], increasing.
-    values : ndarray, shape (len(Hs), len(Tp), ...)
-        The values at the nodes.
-    """
-
-    def __init__(self, Hs: NDArray[np.float64], Tp: NDArray[np.float64], values: NDArray[Any]):
-        hs, tp = np.asarray(Hs, dtype=float), np.asarray(Tp, dtype=float)
-        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
-        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
-        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
-        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
-        self._interp = RegularGridInterpolator((grid_hs, grid_tp), values)
-
-    def __call__(self, Hs: float, Tp: float) -> NDArray[np.float64]:
-        """The interpolated values at one sea state (the nearest edge outside the grid)."""
-        grid = self._interp.grid
-        h = float(np.clip(Hs, grid[0][0], grid[0][-1]))
-        t = float(np.clip(Tp, grid[1][0], grid[1][-1]))
-        return np.asarray(self._interp([[h, t]])[0])
-
-
-@dataclass(frozen=True)
-class OptimalResistanceTable:
-    """Optimal constant resistance over a grid of sea states (a sweep's result).
-
-    Interpolates ``log R_opt`` bilinearly in ``(Hs, Tp)``; sea states outside the grid
-    take the nearest edge.
-
-    Parameters
-    ----------
-    dataset : xarray.Dataset
-        With ``R_opt`` [ohm] over coordinates ``Hs`` [m] and ``Tp`` [s], as written by
-        ``wec-gym sweep``.
-    """
-
-    dataset: xr.Dataset
-    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        if "R_opt" not in self.dataset or set(self.dataset["R_opt"].dims) != {"Hs", "Tp"}:
-            raise ValueError("dataset must hold R_opt over the dimensions (Hs, Tp)")
-        r = self.dataset["R_opt"].transpose("Hs", "Tp").values
-        if not np.all(np.isfinite(r) & (r > 0)):
-            raise ValueError("R_opt must be finite and > 0 everywhere in the table")
-        interp = SeaStateInterpolator(
-            self.dataset["Hs"].values, self.dataset["Tp"].values, np.log(r)
-        )
-        object.__setattr__(self, "_interp", interp)
-
-    @classmethod
-    def from_netcdf(cls, path: str | Path) -> OptimalResistanceTable:
-        """Read a sweep result."""
-        with xr.open_dataset(path) as ds:
-            return cls(ds.load())
-
-    @classmethod
-    def default(cls) -> OptimalResistanceTable:
-        """The shipped sweep of the seed study's converter with Load A.
-
-        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s, two seeds of 600 s per sea
-        state, written by ``wec-gym sweep --seeds 0 1``.
-        """
-        path = resources.files("wec_gym") / "data" / DEFAULT_TABLE
-        with resources.as_file(path) as p:
-            return cls.from_netcdf(p)
-
-    def resistance(self, Hs: float, Tp: float) -> float:
-        """Optimal constant resistance [ohm] for a sea state (Hs [m], Tp [s])."""
-        return float(np.exp(self._interp(Hs, Tp)))
 
 
 class ConstantLoadAgent(ConstantResistance):

@@ -11,7 +11,6 @@ episodes are not here: ``run`` adds them itself.
 from __future__ import annotations
 
 import functools
-import json
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -30,6 +29,7 @@ from .baselines import (
     tune_switching_agent,
 )
 from .preview import PreviewAgent
+from .tuning import TUNING_DURATION, TunedFactory
 from .wave_by_wave import WaveByWaveFactory
 
 __all__ = [
@@ -46,7 +46,7 @@ __all__ = [
 SWITCHING_TUNING_SEEDS = (0, 1)
 #: Longest episode of the switching tuning [s]: longer benchmark episodes are tuned on
 #: their first 300 s.
-SWITCHING_TUNING_DURATION = 300.0
+SWITCHING_TUNING_DURATION = TUNING_DURATION
 #: ``(R_accelerating, R_decelerating)`` [ohm] of the untuned switching heuristic:
 #: ``tune_switching_agent`` on the seed study's irregular sea (PM, Hs 0.8 m, Tp 7.85 s),
 #: seeds 0-1, 300 s episodes, rounded.
@@ -70,20 +70,13 @@ PREVIEW_SETTINGS: dict[str, Any] = {
 QUICK_PREVIEW_SETTINGS: dict[str, Any] = dict(PREVIEW_SETTINGS, horizon=2.0, candidates=8)
 
 
-def _key(env_config: EnvConfig) -> str:
-    """A key of the env config for the tuning cache (its plain data, else its repr)."""
-    try:
-        return json.dumps(env_config.to_dict(), sort_keys=True)
-    except ValueError:
-        return repr(env_config)
-
-
-class SwitchingFactory:
+class SwitchingFactory(TunedFactory[tuple[float, float], SwitchingLoadAgent]):
     """Builds a :class:`SwitchingLoadAgent` tuned for each env config it is given.
 
     ``tune_switching_agent`` (two rounds of golden-section search per resistance) on the
     training seeds, with the env config's episode cut to at most 300 s; each env config
-    is tuned once and remembered.
+    is tuned once and remembered (``tuned``: ``(R_accelerating, R_decelerating)`` [ohm]
+    by env config; see :class:`~agents.tuning.TunedFactory`).
 
     Parameters
     ----------
@@ -93,23 +86,23 @@ class SwitchingFactory:
         Passes of the coordinate search.
     """
 
+    tuning_duration = SWITCHING_TUNING_DURATION
+
     def __init__(self, seeds: Sequence[int] = SWITCHING_TUNING_SEEDS, rounds: int = 2) -> None:
+        super().__init__()
         self.seeds = tuple(int(s) for s in seeds)
         if not self.seeds:
             raise ValueError(f"seeds must hold at least one wave seed; got {seeds!r}")
         self.rounds = rounds
-        self.tuned: dict[str, tuple[float, float]] = {}
 
-    def __call__(self, env_config: EnvConfig) -> SwitchingLoadAgent:
-        """The tuned heuristic for ``env_config``."""
-        key = _key(env_config)
-        if key not in self.tuned:
-            duration = min(env_config.episode_duration, SWITCHING_TUNING_DURATION)
-            steps = max(1, math.floor(duration / env_config.ctrl_dt + 1e-9))
-            tuning = env_config.replace(episode_duration=steps * env_config.ctrl_dt)
-            agent, _ = tune_switching_agent(tuning, seeds=self.seeds, rounds=self.rounds)
-            self.tuned[key] = (agent.r_accelerating, agent.r_decelerating)
-        return SwitchingLoadAgent(*self.tuned[key], env_config)
+    def tune(self, env_config: EnvConfig) -> tuple[float, float]:
+        """``(R_accelerating, R_decelerating)`` [ohm] tuned on ``env_config``."""
+        agent, _ = tune_switching_agent(env_config, seeds=self.seeds, rounds=self.rounds)
+        return agent.r_accelerating, agent.r_decelerating
+
+    def build(self, parameters: tuple[float, float], env_config: EnvConfig) -> SwitchingLoadAgent:
+        """The heuristic with the tuned resistances for ``env_config``."""
+        return SwitchingLoadAgent(*parameters, env_config)
 
 
 def default_controllers(

@@ -30,29 +30,23 @@ once per env config for the benchmark, :func:`tune_wave_by_wave_table` tunes a g
 sea states into a netCDF table (:class:`WaveByWaveTable`, shipped as
 ``wec_gym/data/wave_by_wave_pierson-moskowitz.nc``), and :class:`WaveByWaveTableAgent`,
 told the sea state, acts on the table for any sea state. ``wec-gym wave-by-wave-table
---output table.nc`` writes a table.
+--output table.nc`` writes a table. The table itself lives in :mod:`agents.tables`; it
+is re-exported here for one release.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from importlib import resources
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-import xarray as xr
 from numpy.typing import NDArray
 from scipy.optimize import minimize
 
+from wec_gym.benchmark import best_constant_resistance
 from wec_gym.envs import OBSERVABLES, EnvConfig, RegularSea, SeaStateDistribution
 from wec_gym.evaluation import evaluate
-from wec_gym.optimize import (
-    golden_section_maximum,
-)
 from wec_gym.physics.checks import require_count, require_real, require_seeds
 
 from .base import (
@@ -62,7 +56,8 @@ from .base import (
     observed_sea_state,
     require_env_config,
 )
-from .baselines import SeaStateInterpolator
+from .tables import DEFAULT_WAVE_BY_WAVE_TABLE, WaveByWaveTable, normalised_law
+from .tuning import TUNING_DURATION, TunedFactory
 
 __all__ = [
     "DEFAULT_WAVE_BY_WAVE_TABLE",
@@ -77,23 +72,16 @@ __all__ = [
     "tune_wave_by_wave_agent",
 ]
 
-#: File name of the shipped table of tuned laws (in ``wec_gym/data``).
-DEFAULT_WAVE_BY_WAVE_TABLE = "wave_by_wave_pierson-moskowitz.nc"
 #: Wave seeds the law is tuned on by default (training seeds, never evaluated).
 WAVE_BY_WAVE_TUNING_SEEDS = (0, 1)
 #: Longest episode of the factory's tuning [s]: longer episodes are tuned on their first
 #: 300 s.
-WAVE_BY_WAVE_TUNING_DURATION = 300.0
+WAVE_BY_WAVE_TUNING_DURATION = TUNING_DURATION
 #: Largest allowed ``k`` [-]: ``exp(10)`` spans far more than any resistance range.
 MAX_PHASE_GAIN = 10.0
 
 
 # ---------------------------------------------------------------------------- checks
-#: Transitional aliases of :func:`wec_gym.physics.checks.require_real` and
-#: :func:`~wec_gym.physics.checks.require_count`.
-_real, _count = require_real, require_count
-
-
 def _frequency(name: str, value: Any) -> float:
     try:
         v = float(value)
@@ -134,14 +122,6 @@ def peak_frequency_of(env_config: EnvConfig) -> float:
             "reads each episode's sea state"
         )
     return 2.0 * math.pi / float(sea.Tp)
-
-
-def _normalised(k: float, phi: float) -> tuple[float, float]:
-    """``(k, phi)`` with ``k >= 0`` and ``phi`` in ``(-pi, pi]`` (the same law)."""
-    if k < 0.0:
-        k, phi = -k, phi + math.pi
-    phi = math.remainder(phi, 2.0 * math.pi)
-    return k, (math.pi if phi == -math.pi else phi)
 
 
 # ---------------------------------------------------------------------------- the law
@@ -253,7 +233,8 @@ def tune_wave_by_wave_agent(
 
     1. The best constant resistance ``R_c`` (the law with ``k = 0``): golden-section
        search on ``log R`` over the env's resistance range (seven-point coarse pass,
-       relative tolerance ``tol``), unless ``initial_resistance`` is given.
+       relative tolerance ``tol``; :func:`wec_gym.benchmark.best_constant_resistance`),
+       unless ``initial_resistance`` is given.
     2. Nelder-Mead (:func:`scipy.optimize.minimize`) from ``(log R_c, 0, 0)`` on the
        Cartesian coordinates ``(log R0, k cos phi, k sin phi)``, where the law is smooth
        and has no wrap-around, with a first simplex of steps ``(0.3, 0.4, 0.4)``;
@@ -303,7 +284,7 @@ def tune_wave_by_wave_agent(
 
     def law_power(log_r0: float, b: float, a: float) -> float:
         r0 = math.exp(min(max(log_r0, lo), hi))
-        k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
+        k, phi = normalised_law(math.hypot(a, b), math.atan2(a, b))
         k = min(k, MAX_PHASE_GAIN)
         agent = WaveByWaveAgent(r0, k, phi, cfg, peak_frequency=omega)
         power = float(np.mean(evaluate(agent, cfg, seeds).mean_load_power))
@@ -311,10 +292,9 @@ def tune_wave_by_wave_agent(
         return power
 
     if initial_resistance is None:
-        start = golden_section_maximum(
-            lambda x: law_power(x, 0.0, 0.0), lo, hi, math.log1p(tol), n_grid=7
-        )
-        x0, p0 = start.x, start.value
+        constant = best_constant_resistance(cfg, seeds, tol)
+        history.extend((r, 0.0, 0.0, power) for r, power in constant.trials)
+        x0, p0 = constant.log_resistance, constant.power
     else:
         checked_action("initial_resistance", initial_resistance, cfg.resistance_range)
         x0 = math.log(float(initial_resistance))
@@ -336,21 +316,14 @@ def tune_wave_by_wave_agent(
     return WaveByWaveAgent(r0, k, phi, cfg, peak_frequency=omega), history
 
 
-def _tuning_key(env_config: EnvConfig) -> str:
-    """A key of the env config for the tuning cache (its plain data, else its repr)."""
-    try:
-        return json.dumps(env_config.to_dict(), sort_keys=True)
-    except ValueError:
-        return repr(env_config)
-
-
-class WaveByWaveFactory:
+class WaveByWaveFactory(TunedFactory[tuple[float, float, float], WaveByWaveAgent]):
     """Builds a :class:`WaveByWaveAgent` tuned for each env config it is given.
 
     :func:`tune_wave_by_wave_agent` on the training seeds, with the env config's episode
     cut to at most :data:`WAVE_BY_WAVE_TUNING_DURATION` (300 s); each env config is
-    tuned once and remembered (``tuned``: ``(R0, k, phi)`` by env config). The env
-    config must observe ``"position"`` and ``"velocity"`` and have one sea state.
+    tuned once and remembered (``tuned``: ``(R0, k, phi)`` by env config; see
+    :class:`~agents.tuning.TunedFactory`). The env config must observe ``"position"``
+    and ``"velocity"`` and have one sea state.
 
     Parameters
     ----------
@@ -360,94 +333,37 @@ class WaveByWaveFactory:
         Most law evaluations of each Nelder-Mead search [-].
     """
 
+    tuning_duration = WAVE_BY_WAVE_TUNING_DURATION
+
     def __init__(
         self, seeds: Sequence[int] = WAVE_BY_WAVE_TUNING_SEEDS, max_evaluations: int = 100
     ) -> None:
+        super().__init__()
         self.seeds = require_seeds("seeds", seeds)
         self.max_evaluations = require_count("max_evaluations", max_evaluations, 4)
-        self.tuned: dict[str, tuple[float, float, float]] = {}
 
-    def __call__(self, env_config: EnvConfig) -> WaveByWaveAgent:
-        """The tuned law for ``env_config``."""
+    def check(self, env_config: Any) -> EnvConfig:
+        """The env config, checked: it observes position and velocity, one sea state."""
         cfg = require_env_config(env_config, "WaveByWaveFactory")
         _PhaseLaw(cfg, "WaveByWaveFactory")
         peak_frequency_of(cfg)
-        key = _tuning_key(cfg)
-        if key not in self.tuned:
-            duration = min(cfg.episode_duration, WAVE_BY_WAVE_TUNING_DURATION)
-            steps = max(1, math.floor(duration / cfg.ctrl_dt + 1e-9))
-            tuning = cfg.replace(episode_duration=steps * cfg.ctrl_dt)
-            agent, _ = tune_wave_by_wave_agent(
-                tuning, seeds=self.seeds, max_evaluations=self.max_evaluations
-            )
-            self.tuned[key] = (agent.R0, agent.k, agent.phi)
-        return WaveByWaveAgent(*self.tuned[key], cfg)
+        return cfg
 
-
-# ---------------------------------------------------------------------------- the table
-@dataclass(frozen=True)
-class WaveByWaveTable:
-    """Tuned laws ``(R0, k, phi)`` over a grid of sea states.
-
-    Interpolates bilinearly in ``(Hs, Tp)``: ``log R0``, and the law's Cartesian
-    coefficients ``k cos phi`` and ``k sin phi`` (so that ``phi`` never jumps across
-    its wrap-around); at a grid node this returns the stored law. Sea states outside the
-    grid take the nearest edge.
-
-    Parameters
-    ----------
-    dataset : xarray.Dataset
-        With ``R0`` [ohm], ``k`` [-] and ``phi`` [rad] over coordinates ``Hs`` [m] and
-        ``Tp`` [s], as written by :func:`tune_wave_by_wave_table`.
-    """
-
-    dataset: xr.Dataset
-    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        for name in ("R0", "k", "phi"):
-            if name not in self.dataset or set(self.dataset[name].dims) != {"Hs", "Tp"}:
-                raise ValueError(f"dataset must hold {name} over the dimensions (Hs, Tp)")
-        r0, k, phi = (self.dataset[n].transpose("Hs", "Tp").values for n in ("R0", "k", "phi"))
-        if not np.all(np.isfinite(r0) & (r0 > 0)):
-            raise ValueError("R0 must be finite and > 0 ohm everywhere in the table")
-        if not np.all(np.isfinite(k) & np.isfinite(phi)):
-            raise ValueError("k and phi must be finite everywhere in the table")
-        values = np.stack([np.log(r0), k * np.cos(phi), k * np.sin(phi)], axis=-1)
-        interp = SeaStateInterpolator(self.dataset["Hs"].values, self.dataset["Tp"].values, values)
-        object.__setattr__(self, "_interp", interp)
-
-    @classmethod
-    def from_netcdf(cls, path: str | Path) -> WaveByWaveTable:
-        """Read a table written by :func:`tune_wave_by_wave_table`."""
-        with xr.open_dataset(path) as ds:
-            return cls(ds.load())
-
-    @classmethod
-    def default(cls) -> WaveByWaveTable:
-        """The shipped table for the seed study's converter with Load A.
-
-        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s; its attributes record the
-        command and the settings that wrote it.
-        """
-        path = resources.files("wec_gym") / "data" / DEFAULT_WAVE_BY_WAVE_TABLE
-        with resources.as_file(path) as p:
-            return cls.from_netcdf(p)
-
-    def parameters(self, Hs: float, Tp: float) -> tuple[float, float, float]:
-        """``(R0 [ohm], k [-], phi [rad])`` for a sea state (Hs [m], Tp [s]).
-
-        ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
-        """
-        h, t = (
-            require_real("Hs", Hs, 0.0, math.inf, "m"),
-            require_real("Tp", Tp, 0.0, math.inf, "s"),
+    def tune(self, env_config: EnvConfig) -> tuple[float, float, float]:
+        """``(R0 [ohm], k [-], phi [rad])`` tuned on ``env_config``."""
+        agent, _ = tune_wave_by_wave_agent(
+            env_config, seeds=self.seeds, max_evaluations=self.max_evaluations
         )
-        log_r0, b, a = (float(v) for v in self._interp(h, t))
-        k, phi = _normalised(math.hypot(a, b), math.atan2(a, b))
-        return math.exp(log_r0), k, phi
+        return agent.R0, agent.k, agent.phi
+
+    def build(
+        self, parameters: tuple[float, float, float], env_config: EnvConfig
+    ) -> WaveByWaveAgent:
+        """The law with the tuned parameters for ``env_config``."""
+        return WaveByWaveAgent(*parameters, env_config)
 
 
+# ---------------------------------------------------------------------------- the table agent
 class WaveByWaveTableAgent(BatchPredictor[None]):
     """Told the episode's sea state, runs the phase law tuned for it in a table.
 

@@ -4,7 +4,9 @@ Runs :class:`agents.preview.PreviewAgent` on full episodes (300 s after 60 s war
 quick suite's episodes) of two sea states, varying one setting at a time from a base
 (horizon, candidates per interval, sweeps of coordinate descent per interval, look-ahead
 step), and reports the load power against the golden-section oracle's constant on the
-same waves. Each finished run is appended to ``<output>.jsonl`` at once, and a run
+same waves. Each finished run is appended to the journal ``<output>.jsonl`` at once
+(:class:`wec_gym.sweeps.RecordJournal`: one JSON record a line, keyed by its ``"key"``,
+which holds the sea state, the settings, the seeds and the duration), and a run
 already there is not repeated, so the study resumes where it stopped; the markdown
 table is written at the end.
 
@@ -31,6 +33,7 @@ from agents.suite import PREVIEW_SETTINGS, QUICK_PREVIEW_SETTINGS
 from wec_gym.benchmark import FULL, QUICK, BenchmarkSeaState, BenchmarkSuite, reference_loads
 from wec_gym.envs import SeaState
 from wec_gym.evaluation import evaluate
+from wec_gym.sweeps import RecordJournal
 
 BASE = {"horizon": 4.0, "candidates": 8, "sweeps": 1, "lookahead_dt": 5e-3}
 VARIATIONS: dict[str, tuple[Any, ...]] = {
@@ -39,6 +42,8 @@ VARIATIONS: dict[str, tuple[Any, ...]] = {
     "sweeps": (2,),
     "lookahead_dt": (2.5e-3, 1e-3),
 }
+#: What the journal ``<output>.jsonl`` records, for its messages.
+JOURNAL_KIND = "preview convergence"
 SEA_STATES = (
     QUICK.sea_state("seed-irregular"),
     BenchmarkSeaState(
@@ -67,14 +72,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--vary", nargs="+", choices=list(VARIATIONS), default=list(VARIATIONS))
     args = parser.parse_args(argv)
     seas = [sea for sea in SEA_STATES if sea.name in args.sea_states]
-    journal = args.output.with_suffix(".jsonl")
     args.output.parent.mkdir(parents=True, exist_ok=True)
-    done: dict[str, dict[str, Any]] = {}
-    if journal.exists():
-        for line in journal.read_text().splitlines():
-            if line.strip():
-                row = json.loads(line)
-                done[row["key"]] = row
+    journal = RecordJournal(args.output.with_suffix(".jsonl"), JOURNAL_KIND, item="run")
+    done = journal.resume()
     suite = BenchmarkSuite(
         "preview-convergence", tuple(seas), seeds=tuple(args.seeds),
         episode_duration=args.duration, warmup=QUICK.warmup, trace_sea_state=seas[0].name,
@@ -87,8 +87,7 @@ def main(argv: list[str] | None = None) -> None:
             oracle = evaluate(ConstantLoadAgent(ref.oracle_resistance, cfg), cfg, args.seeds)
             row = {"key": oracle_key, "sea": sea.name, "power": oracle.mean_load_power.tolist()}
             done[oracle_key] = row
-            with journal.open("a") as f:
-                f.write(json.dumps(row) + "\n")
+            journal.append(row)
         oracle_power = np.array(done[oracle_key]["power"])
         for settings in settings_list(args.vary):
             key = json.dumps([sea.name, settings, args.seeds, args.duration], sort_keys=True)
@@ -104,8 +103,7 @@ def main(argv: list[str] | None = None) -> None:
                 "wall_per_episode": wall,
             }  # fmt: skip
             done[key] = row
-            with journal.open("a") as f:
-                f.write(json.dumps(row) + "\n")
+            journal.append(row)
             print(f"{sea.name} {settings}: ratio {np.mean(row['ratio']):.4f}, {wall:.0f} s")
     rows = [row for row in done.values() if "settings" in row]
     lines = [

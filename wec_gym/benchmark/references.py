@@ -100,6 +100,8 @@ class BestConstantResistance:
     ----------
     resistance : float
         The best resistance, inside the env's resistance range [ohm].
+    log_resistance : float
+        The searched ``log R`` of the best trial (``R`` in ohm) [-].
     power : float
         Mean load power of the episodes at that resistance [W].
     trials : tuple of (float, float)
@@ -109,6 +111,7 @@ class BestConstantResistance:
     """
 
     resistance: float
+    log_resistance: float
     power: float
     trials: tuple[tuple[float, float], ...]
 
@@ -154,6 +157,7 @@ def best_constant_resistance(
     found = golden_section_maximum(episode_power, low, high, math.log1p(tol), n_grid=7)
     return BestConstantResistance(
         resistance=min(max(math.exp(found.x), r_min), r_max),
+        log_resistance=found.x,
         power=float(found.value),
         trials=tuple((math.exp(min(max(x, low), high)), p) for x, p in found.history),
     )

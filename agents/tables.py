@@ -1,0 +1,210 @@
+"""Tables over a grid of sea states: the optimal constant load and the tuned phase laws.
+
+:class:`SeaStateInterpolator` interpolates values bilinearly over a grid of sea states
+(Hs [m], Tp [s]); :class:`OptimalResistanceTable` holds a sweep's optimal constant
+resistance (``wec-gym sweep``, shipped as ``wec_gym/data/optimal_load_pierson-moskowitz.nc``)
+and :class:`WaveByWaveTable` the tuned wave-by-wave laws ``(R0, k, phi)``
+(``wec-gym wave-by-wave-table``, shipped as
+``wec_gym/data/wave_by_wave_pierson-moskowitz.nc``). The agents that act on them are
+:class:`~agents.baselines.SeaStateOracleAgent`,
+:class:`~agents.baselines.EstimatedSeaStateAgent` and
+:class:`~agents.wave_by_wave.WaveByWaveTableAgent`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+from scipy.interpolate import RegularGridInterpolator
+
+from wec_gym.physics.checks import require_real
+
+__all__ = [
+    "DEFAULT_TABLE",
+    "DEFAULT_WAVE_BY_WAVE_TABLE",
+    "OptimalResistanceTable",
+    "SeaStateInterpolator",
+    "WaveByWaveTable",
+    "normalised_law",
+]
+
+#: File name of the shipped optimal-load table (in ``wec_gym/data``).
+DEFAULT_TABLE = "optimal_load_pierson-moskowitz.nc"
+#: File name of the shipped table of tuned laws (in ``wec_gym/data``).
+DEFAULT_WAVE_BY_WAVE_TABLE = "wave_by_wave_pierson-moskowitz.nc"
+
+
+class SeaStateInterpolator:
+    """Bilinear interpolation of values over a grid of sea states (Hs [m], Tp [s]).
+
+    Sea states outside the grid take the nearest edge; an axis of one point holds its
+    values along that axis. The tables of :class:`OptimalResistanceTable` and
+    :class:`~agents.wave_by_wave.WaveByWaveTable` interpolate through it.
+
+    Parameters
+    ----------
+    Hs, Tp : ndarray
+        The grid's significant wave heights [m] and peak periods [s], increasing.
+    values : ndarray, shape (len(Hs), len(Tp), ...)
+        The values at the nodes.
+    """
+
+    def __init__(self, Hs: NDArray[np.float64], Tp: NDArray[np.float64], values: NDArray[Any]):
+        hs, tp = np.asarray(Hs, dtype=float), np.asarray(Tp, dtype=float)
+        grid_hs = hs if hs.size > 1 else np.array([hs[0], hs[0] + 1.0])
+        grid_tp = tp if tp.size > 1 else np.array([tp[0], tp[0] + 1.0])
+        values = np.repeat(values, 2, axis=0) if hs.size == 1 else values
+        values = np.repeat(values, 2, axis=1) if tp.size == 1 else values
+        self._interp = RegularGridInterpolator((grid_hs, grid_tp), values)
+
+    def __call__(self, Hs: float, Tp: float) -> NDArray[np.float64]:
+        """The interpolated values at one sea state (the nearest edge outside the grid)."""
+        grid = self._interp.grid
+        h = float(np.clip(Hs, grid[0][0], grid[0][-1]))
+        t = float(np.clip(Tp, grid[1][0], grid[1][-1]))
+        return np.asarray(self._interp([[h, t]])[0])
+
+
+@dataclass(frozen=True)
+class OptimalResistanceTable:
+    """Optimal constant resistance over a grid of sea states (a sweep's result).
+
+    Interpolates ``log R_opt`` bilinearly in ``(Hs, Tp)``; sea states outside the grid
+    take the nearest edge.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        With ``R_opt`` [ohm] over coordinates ``Hs`` [m] and ``Tp`` [s], as written by
+        ``wec-gym sweep``.
+    """
+
+    dataset: xr.Dataset
+    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if "R_opt" not in self.dataset or set(self.dataset["R_opt"].dims) != {"Hs", "Tp"}:
+            raise ValueError("dataset must hold R_opt over the dimensions (Hs, Tp)")
+        r = self.dataset["R_opt"].transpose("Hs", "Tp").values
+        if not np.all(np.isfinite(r) & (r > 0)):
+            raise ValueError("R_opt must be finite and > 0 everywhere in the table")
+        interp = SeaStateInterpolator(
+            self.dataset["Hs"].values, self.dataset["Tp"].values, np.log(r)
+        )
+        object.__setattr__(self, "_interp", interp)
+
+    @classmethod
+    def from_netcdf(cls, path: str | Path) -> OptimalResistanceTable:
+        """Read a sweep result."""
+        with xr.open_dataset(path) as ds:
+            return cls(ds.load())
+
+    @classmethod
+    def default(cls) -> OptimalResistanceTable:
+        """The shipped sweep of the seed study's converter with Load A.
+
+        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s, two seeds of 600 s per sea
+        state, written by ``wec-gym sweep --seeds 0 1``.
+        """
+        path = resources.files("wec_gym") / "data" / DEFAULT_TABLE
+        with resources.as_file(path) as p:
+            return cls.from_netcdf(p)
+
+    def resistance(self, Hs: float, Tp: float) -> float:
+        """Optimal constant resistance [ohm] for a sea state (Hs [m], Tp [s])."""
+        return float(np.exp(self._interp(Hs, Tp)))
+
+
+def normalised_law(k: float, phi: float) -> tuple[float, float]:
+    """The phase law's ``(k, phi)`` with ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
+
+    ``R = R0 exp(k sin(2 theta + phi))`` is the same law with ``(-k, phi + pi)`` and with
+    ``phi`` shifted by whole turns; this is the one form the tuner returns and the table
+    stores.
+
+    Parameters
+    ----------
+    k : float
+        Phase gain [-].
+    phi : float
+        Phase offset [rad].
+
+    Returns
+    -------
+    (float, float)
+        ``(k [-], phi [rad])``.
+    """
+    if k < 0.0:
+        k, phi = -k, phi + math.pi
+    phi = math.remainder(phi, 2.0 * math.pi)
+    return k, (math.pi if phi == -math.pi else phi)
+
+
+@dataclass(frozen=True)
+class WaveByWaveTable:
+    """Tuned laws ``(R0, k, phi)`` over a grid of sea states.
+
+    Interpolates bilinearly in ``(Hs, Tp)``: ``log R0``, and the law's Cartesian
+    coefficients ``k cos phi`` and ``k sin phi`` (so that ``phi`` never jumps across
+    its wrap-around); at a grid node this returns the stored law. Sea states outside the
+    grid take the nearest edge.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        With ``R0`` [ohm], ``k`` [-] and ``phi`` [rad] over coordinates ``Hs`` [m] and
+        ``Tp`` [s], as written by :func:`tune_wave_by_wave_table`.
+    """
+
+    dataset: xr.Dataset
+    _interp: SeaStateInterpolator = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("R0", "k", "phi"):
+            if name not in self.dataset or set(self.dataset[name].dims) != {"Hs", "Tp"}:
+                raise ValueError(f"dataset must hold {name} over the dimensions (Hs, Tp)")
+        r0, k, phi = (self.dataset[n].transpose("Hs", "Tp").values for n in ("R0", "k", "phi"))
+        if not np.all(np.isfinite(r0) & (r0 > 0)):
+            raise ValueError("R0 must be finite and > 0 ohm everywhere in the table")
+        if not np.all(np.isfinite(k) & np.isfinite(phi)):
+            raise ValueError("k and phi must be finite everywhere in the table")
+        values = np.stack([np.log(r0), k * np.cos(phi), k * np.sin(phi)], axis=-1)
+        interp = SeaStateInterpolator(self.dataset["Hs"].values, self.dataset["Tp"].values, values)
+        object.__setattr__(self, "_interp", interp)
+
+    @classmethod
+    def from_netcdf(cls, path: str | Path) -> WaveByWaveTable:
+        """Read a table written by :func:`tune_wave_by_wave_table`."""
+        with xr.open_dataset(path) as ds:
+            return cls(ds.load())
+
+    @classmethod
+    def default(cls) -> WaveByWaveTable:
+        """The shipped table for the seed study's converter with Load A.
+
+        Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 4-12 s; its attributes record the
+        command and the settings that wrote it.
+        """
+        path = resources.files("wec_gym") / "data" / DEFAULT_WAVE_BY_WAVE_TABLE
+        with resources.as_file(path) as p:
+            return cls.from_netcdf(p)
+
+    def parameters(self, Hs: float, Tp: float) -> tuple[float, float, float]:
+        """``(R0 [ohm], k [-], phi [rad])`` for a sea state (Hs [m], Tp [s]).
+
+        ``k >= 0`` and ``phi`` in ``(-pi, pi]``.
+        """
+        h, t = (
+            require_real("Hs", Hs, 0.0, math.inf, "m"),
+            require_real("Tp", Tp, 0.0, math.inf, "s"),
+        )
+        log_r0, b, a = (float(v) for v in self._interp(h, t))
+        k, phi = normalised_law(math.hypot(a, b), math.atan2(a, b))
+        return math.exp(log_r0), k, phi
