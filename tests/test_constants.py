@@ -35,16 +35,11 @@ def test_the_seed_study_dataset_was_computed_with_the_constants():
 
 @pytest.mark.parametrize(
     "module",
-    [
-        "physics/bem.py",
-        "physics/config.py",
-        "physics/hydro.py",
-        "physics/waves.py",
-        "physics/radiation.py",
-        "optimize.py",
-        "reproduction.py",
-        "cli.py",
-    ],
+    sorted(
+        str(path.relative_to(ROOT))
+        for path in ROOT.rglob("*.py")
+        if path.relative_to(ROOT) != Path("physics/constants.py")
+    ),
 )
 def test_no_module_types_the_constants_again(module):
     """The numbers 1025, 9.81 and the pair (0.5, 50) appear only in constants.py."""
@@ -56,7 +51,7 @@ def test_no_module_types_the_constants_again(module):
     }
     assert not numbers & {1025.0, 9.81}, module
     for node in ast.walk(tree):
-        if isinstance(node, ast.Tuple | ast.Call) and module != "physics/constants.py":
+        if isinstance(node, ast.Tuple | ast.Call):
             items = node.elts if isinstance(node, ast.Tuple) else node.args
             values = [n.value for n in items if isinstance(n, ast.Constant)]
             assert values[:2] != [0.5, 50.0], f"{module}: line {node.lineno}"

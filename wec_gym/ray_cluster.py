@@ -13,7 +13,7 @@ Addresses (the ``--ray ADDRESS`` option of ``wec-gym sweep``, ``train`` and ``tu
 
 What runs there lives with its owner: the sea-state sweep's tasks in
 :mod:`wec_gym.sweeps.ray_tasks`, the training runs and the hyperparameter search in
-``training.distributed``.
+``training.ray_runs``.
 """
 
 from __future__ import annotations
