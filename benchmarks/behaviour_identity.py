@@ -2,10 +2,12 @@
 
 A change that reorganises code without meaning to change what it computes runs this
 before (``record``) and after (``check``): the quick benchmark's JSON report and a
-sweep of two sea states must come out identical, but for the wall-clock timings.
+sweep of two sea states must come out identical, but for the wall-clock timings and the
+folders the shipped policies were read from (the checkout's location).
 
     python benchmarks/behaviour_identity.py record outputs/identity-before
-    python benchmarks/behaviour_identity.py check outputs/identity-before
+    python benchmarks/behaviour_identity.py check outputs/identity-before [--into DIR]
+    python benchmarks/behaviour_identity.py compare outputs/identity-before DIR
 
 Each run takes about 4 minutes on one core of the reference machine (the quick
 benchmark dominates).
@@ -26,6 +28,8 @@ import xarray as xr
 
 #: Keys whose values are wall-clock measurements, not results.
 TIMING_KEYS = ("wall_time", "decisions_per_s", "decisions_per_second")
+#: Keys whose values are where the checkout lies (the shipped policies' folders).
+LOCATION_KEYS = ("run_dir",)
 
 SWEEP_ARGS = ["--hs", "0.8", "1.5", "--tp", "7.85", "--duration", "120", "--workers", "1"]
 
@@ -35,7 +39,7 @@ def _without_timings(value: Any) -> Any:
         return {
             k: _without_timings(v)
             for k, v in value.items()
-            if not any(key in k for key in TIMING_KEYS)
+            if not any(key in k for key in TIMING_KEYS) and k not in LOCATION_KEYS
         }
     if isinstance(value, list):
         return [_without_timings(v) for v in value]
@@ -76,31 +80,67 @@ def _sweep_differences(before: Path, after: Path) -> list[str]:
         return out
 
 
-def check(record: Path) -> int:
-    """Produce the outputs again and compare them with ``record``; 0 when identical."""
-    with tempfile.TemporaryDirectory() as tmp:
-        produce(Path(tmp))
-        differences = []
-        if (Path(tmp) / "benchmark.json").read_text() != (record / "benchmark.json").read_text():
-            differences.append("benchmark.json differs")
-        differences += _sweep_differences(record / "sweep.nc", Path(tmp) / "sweep.nc")
-    for line in differences:
+def _json_differences(before: Any, after: Any, path: str = "") -> list[str]:
+    """Where two JSON values differ, as ``path: before != after``."""
+    if isinstance(before, dict) and isinstance(after, dict):
+        out = [f"{path}/{k}: only in one file" for k in sorted(set(before) ^ set(after))]
+        for key in sorted(set(before) & set(after)):
+            out += _json_differences(before[key], after[key], f"{path}/{key}")
+        return out
+    if isinstance(before, list) and isinstance(after, list) and len(before) == len(after):
+        out = []
+        for i, (a, b) in enumerate(zip(before, after, strict=True)):
+            out += _json_differences(a, b, f"{path}[{i}]")
+        return out
+    return [] if before == after else [f"{path}: {before!r} != {after!r}"]
+
+
+def compare(before: Path, after: Path) -> int:
+    """Compare two recorded folders; print the differences; 0 when identical."""
+    differences = [
+        f"benchmark.json {d}"
+        for d in _json_differences(
+            _without_timings(json.loads((before / "benchmark.json").read_text())),
+            _without_timings(json.loads((after / "benchmark.json").read_text())),
+        )
+    ]
+    differences += _sweep_differences(before / "sweep.nc", after / "sweep.nc")
+    for line in differences[:40]:
         print("DIFFERENT:", line)
+    if len(differences) > 40:
+        print(f"... and {len(differences) - 40} more differences")
     if not differences:
         print("identical: the quick benchmark's JSON and the sweep of two sea states")
     return 1 if differences else 0
 
 
+def check(record: Path, into: Path | None = None) -> int:
+    """Produce the outputs again (into ``into``, default a temporary folder) and compare
+    them with ``record``; 0 when identical."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) if into is None else into
+        produce(folder)
+        return compare(record, folder)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("mode", choices=("record", "check"))
+    parser.add_argument("mode", choices=("record", "check", "compare"))
     parser.add_argument("folder", type=Path)
+    parser.add_argument("after", type=Path, nargs="?", help="compare: the second folder")
+    parser.add_argument(
+        "--into", type=Path, default=None, help="check: keep the new outputs in this folder"
+    )
     args = parser.parse_args()
     if args.mode == "record":
         produce(args.folder)
         print(f"recorded in {args.folder}")
         return 0
-    return check(args.folder)
+    if args.mode == "compare":
+        if args.after is None:
+            parser.error("compare needs two folders")
+        return compare(args.folder, args.after)
+    return check(args.folder, args.into)
 
 
 if __name__ == "__main__":

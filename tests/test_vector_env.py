@@ -244,3 +244,23 @@ def test_compiled_action_map_equals_the_python_one():
             back = resistance_to_action(resistance, r_min, r_max)
             assert compiled_resistance_to_action(resistance, r_min, r_max) == back
             assert math.isfinite(back)
+
+
+def test_gymnasium_vector_wrappers_and_the_env_checker_accept_it():
+    """Gymnasium's own vector wrappers run on it, and its sub-envs pass check_env."""
+    from gymnasium.utils.env_checker import check_env
+    from gymnasium.wrappers.vector import NormalizeObservation, RecordEpisodeStatistics
+
+    envs = gym.make_vec(
+        ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", max_episode_steps=3, **TINY
+    )
+    envs = NormalizeObservation(RecordEpisodeStatistics(envs))
+    envs.reset(seed=5)
+    lengths = []
+    for _ in range(4):
+        _, _, _, truncations, info = envs.step(np.zeros((2, 1), dtype=np.float32))
+        if truncations.any():
+            lengths = info["episode"]["l"][info["_episode"]].tolist()
+    assert lengths == [3, 3]
+    check_env(envs.unwrapped.envs[0], skip_render_check=True)
+    envs.close()

@@ -1,0 +1,120 @@
+"""Does a policy care about the plant's time step? PPO specialists trained at 1, 2.5, 4 ms.
+
+Trains the seed study's irregular specialist (PM, Hs 0.8 m, Tp 7.85 s; the shipped
+``ppo-specialist`` set-up: ``ctrl_dt`` 0.5 s, five observed signals, the shipped PPO
+hyperparameters) with the plant's ``sim_dt`` of 1, 2.5 and 4 ms, the same budget and the
+same training seeds, and scores every final policy on the validated 1 ms plant, on
+held-out evaluation seeds, as a ratio to the golden-section oracle's constant resistance
+on the same waves. Runs go to ``<runs>/sim_dt-<ms>ms-seed<k>``; a finished run is not
+trained again and a stopped one resumes from its checkpoint, so the study resumes where it
+stopped. Each run's wall time and score are journaled to ``<output>.jsonl`` as they
+finish; the Markdown table is written at the end. Usage::
+
+    python benchmarks/training_time_step.py [--seeds 0 1 2] [--timesteps 300000]
+        [--runs runs/time_step] [--output docs/training_time_step.md] [--workers 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+SIM_DTS = (1e-3, 2.5e-3, 4e-3)
+ENV_KWARGS: dict[str, Any] = {
+    "ctrl_dt": 0.5,
+    "observations": ("eta", "velocity", "dc_voltage", "position", "resistance"),
+}
+#: Held-out evaluation seeds: the benchmark's (1000 and up), never trained or selected on.
+EVAL_SEEDS = tuple(range(1000, 1010))
+
+
+def _train(sim_dt: float, seed: int, timesteps: int, runs: Path) -> dict[str, Any]:
+    import torch
+
+    from training.train import train
+
+    torch.set_num_threads(1)
+    run_dir = runs / f"sim_dt-{sim_dt * 1e3:g}ms-seed{seed}"
+    if not (run_dir / "model.zip").is_file():
+        resume = (run_dir / "checkpoints" / "state.json").is_file()
+        t0 = time.perf_counter()
+        train(
+            "ppo", run_dir=run_dir, env_kwargs={**ENV_KWARGS, "sim_dt": sim_dt},
+            total_timesteps=timesteps, seed=seed, progress=False, resume=resume,
+        )  # fmt: skip
+        wall = time.perf_counter() - t0
+    else:
+        wall = float("nan")
+    return {"sim_dt": sim_dt, "seed": seed, "run_dir": str(run_dir), "train_wall_s": wall}
+
+
+def _score(row: dict[str, Any], oracle_resistance: float) -> dict[str, Any]:
+    from agents.baselines import ConstantLoadAgent
+    from agents.policies import load_policy
+    from wec_gym.envs import EnvConfig
+    from wec_gym.evaluation import evaluate
+
+    plant = EnvConfig(**ENV_KWARGS)  # the validated 1 ms plant
+    policy = load_policy(Path(row["run_dir"]) / "model.zip")
+    power = evaluate(policy, plant, EVAL_SEEDS).mean_load_power
+    oracle = evaluate(ConstantLoadAgent(oracle_resistance, plant), plant, EVAL_SEEDS)
+    ratio = power / oracle.mean_load_power
+    return {**row, "ratio": ratio.tolist(), "mean_ratio": float(np.mean(ratio))}
+
+
+def main() -> None:
+    from wec_gym.benchmark import QUICK, reference_loads
+    from wec_gym.sweeps import RecordJournal
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--timesteps", type=int, default=300_000)
+    parser.add_argument("--runs", type=Path, default=Path("runs/time_step"))
+    parser.add_argument("--output", type=Path, default=Path("docs/training_time_step.md"))
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    journal = RecordJournal(args.output.with_suffix(".jsonl"), "training time-step study")
+    done = journal.resume()
+    sea = QUICK.sea_state("seed-irregular")
+    oracle_resistance = reference_loads(QUICK, sea).oracle_resistance
+    todo = [
+        (dt, s) for dt in SIM_DTS for s in args.seeds
+        if json.dumps([dt, s, args.timesteps]) not in done
+    ]  # fmt: skip
+    with ProcessPoolExecutor(args.workers) as pool:
+        futures = [pool.submit(_train, dt, s, args.timesteps, args.runs) for dt, s in todo]
+        for (dt, s), future in zip(todo, futures, strict=True):
+            row = _score(future.result(), oracle_resistance)
+            row["key"] = json.dumps([dt, s, args.timesteps])
+            done[row["key"]] = row
+            journal.append(row)
+            print(f"sim_dt {dt * 1e3:g} ms seed {s}: ratio {row['mean_ratio']:.4f}", flush=True)
+    rows = [r for r in done.values() if json.loads(r["key"])[2] == args.timesteps]
+    lines = [
+        "| sim_dt [ms] | training seeds | mean ratio to oracle [-] | spread over seeds [-] "
+        "| per seed [-] | training wall time per run [s] |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for dt in SIM_DTS:
+        chosen = sorted((r for r in rows if r["sim_dt"] == dt), key=lambda r: r["seed"])
+        if not chosen:
+            continue
+        means = np.array([r["mean_ratio"] for r in chosen])
+        walls = [r["train_wall_s"] for r in chosen]
+        lines.append(
+            f"| {dt * 1e3:g} | {', '.join(str(r['seed']) for r in chosen)} | {means.mean():.4f} "
+            f"| {means.std(ddof=1) if len(means) > 1 else float('nan'):.4f} "
+            f"| {', '.join(f'{m:.4f}' for m in means)} | {np.nanmean(walls):.0f} |"
+        )
+    args.output.with_suffix(".table.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
