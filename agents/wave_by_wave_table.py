@@ -28,6 +28,7 @@ from wec_gym.sweeps import (
     journaled_output_paths,
     sea_state_axis,
 )
+from wec_gym.version import __version__
 
 from .base import require_env_config
 from .wave_by_wave import (
@@ -67,8 +68,6 @@ def _table_settings(
     tol: float,
 ) -> dict[str, Any]:
     """What determines every row of a table, as canonical plain data (the journal header)."""
-    from wec_gym import __version__
-
     base = env_config.to_dict()
     base.pop("sea_state", None)
     base.pop("episode_duration", None)

@@ -1,78 +1,125 @@
-"""Training throughput: env steps per second during ``learn`` for PPO and SAC, and the
-env's share of PPO's wall time, on this machine's cores.
+"""Training throughput: env steps per second during ``learn`` and the env's share of it.
 
-The env is timed from inside: a wrapper adds up the wall time of ``env.step`` and
-``env.reset`` in every copy, so the share is the env's time over the whole ``learn``
-call (the rest is the policy, the optimiser and SB3's bookkeeping). Uses the shipped
-PPO hyperparameters (8 envs in a DummyVecEnv) and the SAC ones (1 env, a gradient step
-every 8 env steps). Usage::
+For PPO, SAC and recurrent PPO with the shipped hyperparameters (``training/hyperparams``)
+on the training set-up (``ctrl_dt`` = 0.5 s, five observed signals, ``VecNormalize``),
+side by side in one run:
 
-    python benchmarks/bench_training.py [--ppo-steps 32768] [--sac-steps 8000]
+- ``dummy``: stable-baselines3's ``DummyVecEnv`` of single envs with torch's default
+  thread count (the set-up before the batched env);
+- ``batched``: the batched env (:class:`~wec_gym.envs.sb3_vec_env.WaveToWireVecEnv`,
+  what ``wec-gym train`` uses) with the same torch threads;
+- ``batched, 1 torch thread``: the same with ``torch.set_num_threads(1)``.
+
+The env is timed from outside the learner: a ``VecEnvWrapper`` adds up the wall time of
+``step`` and ``reset``, so the share is the env's time over the whole ``learn`` call (the
+rest is the policy, the optimiser and SB3's bookkeeping). Each variant first learns a
+short warm-up (numba and torch compilation, first rollouts) that is not timed. Usage::
+
+    python benchmarks/bench_training.py [--algos ppo sac recurrentppo] [--ppo-steps 16384]
+        [--sac-steps 4000] [--recurrentppo-steps 4096]
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from typing import Any
 
 import gymnasium as gym
+import torch
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 import wec_gym  # noqa: F401  (registers the env)
 from training.train import load_hyperparams, parse_policy_kwargs
 
-OBSERVATIONS = ("eta", "velocity", "dc_voltage", "position", "resistance")
+ENV_ID = "wec_gym/WaveToWire-v0"
+ENV_KWARGS = {
+    "ctrl_dt": 0.5,
+    "observations": ("eta", "velocity", "dc_voltage", "position", "resistance"),
+}
 
 
-class Timed(gym.Wrapper):  # type: ignore[type-arg]
-    """Adds the wall time of step and reset to a shared counter [s]."""
+class TimedVecEnv(VecEnvWrapper):
+    """Adds the wall time of the wrapped vector env's step and reset to ``total`` [s]."""
 
-    total = 0.0
+    def __init__(self, venv: VecEnv) -> None:
+        super().__init__(venv)
+        self.total = 0.0
 
-    def step(self, action):  # type: ignore[no-untyped-def]
+    def reset(self) -> Any:
         t = time.perf_counter()
-        out = self.env.step(action)
-        Timed.total += time.perf_counter() - t
+        out = self.venv.reset()
+        self.total += time.perf_counter() - t
         return out
 
-    def reset(self, **kwargs):  # type: ignore[no-untyped-def]
+    def step_wait(self) -> Any:
         t = time.perf_counter()
-        out = self.env.reset(**kwargs)
-        Timed.total += time.perf_counter() - t
+        out = self.venv.step_wait()
+        self.total += time.perf_counter() - t
         return out
 
 
-def measure(algo: str, steps: int) -> tuple[float, float]:
-    from stable_baselines3 import PPO, SAC
+def make_venv(kind: str, n_envs: int) -> VecEnv:
+    """The ``n_envs`` training envs, as ``wec-gym train`` makes them for ``kind``."""
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
-    hp = load_hyperparams(algo, "wec_gym/WaveToWire-v0")
-    for key in ("n_timesteps", "policy", "normalize"):
+    from wec_gym.envs import EnvConfig
+    from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
+
+    if kind == "dummy":
+        return make_vec_env(
+            ENV_ID, n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv, env_kwargs=ENV_KWARGS
+        )
+    env_config = EnvConfig(**ENV_KWARGS)  # type: ignore[arg-type]
+    venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
+    venv.seed(0)
+    return venv
+
+
+def measure(algo: str, kind: str, steps: int) -> tuple[float, float]:
+    """``(env steps/s, env share of the wall time)`` of ``learn(steps)``."""
+    from sb3_contrib import RecurrentPPO
+    from stable_baselines3 import PPO, SAC
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    hp = load_hyperparams(algo, ENV_ID)
+    for key in ("n_timesteps", "normalize"):
         hp.pop(key)
-    n_envs = hp.pop("n_envs")
-    hp["policy_kwargs"] = parse_policy_kwargs(hp["policy_kwargs"])
-    venv = make_vec_env(
-        "wec_gym/WaveToWire-v0", n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv,
-        env_kwargs={"ctrl_dt": 0.5, "observations": OBSERVATIONS}, wrapper_class=Timed,
-    )  # fmt: skip
-    venv = VecNormalize(venv, gamma=hp["gamma"])
-    model = (PPO if algo == "ppo" else SAC)("MlpPolicy", venv, seed=0, verbose=0, **hp)
-    model.learn(min(steps, 2048))  # warm-up: JIT compile, first rollouts
-    Timed.total = 0.0
+    policy = hp.pop("policy")
+    n_envs = hp.pop("n_envs", 1)
+    hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
+    timed = TimedVecEnv(make_venv(kind, n_envs))
+    venv = VecNormalize(timed, gamma=hp["gamma"])
+    cls = {"ppo": PPO, "sac": SAC, "recurrentppo": RecurrentPPO}[algo]
+    model = cls(policy, venv, seed=0, verbose=0, **hp)
+    model.learn(min(steps, 2048))  # warm-up: compilation, first rollouts
+    timed.total = 0.0
     t = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
     wall = time.perf_counter() - t
-    return steps / wall, Timed.total / wall
+    return steps / wall, timed.total / wall
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--ppo-steps", type=int, default=32768)
-    parser.add_argument("--sac-steps", type=int, default=8000)
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac", "recurrentppo"])
+    parser.add_argument("--ppo-steps", type=int, default=16384)
+    parser.add_argument("--sac-steps", type=int, default=4000)
+    parser.add_argument("--recurrentppo-steps", type=int, default=4096)
     args = parser.parse_args()
-    for algo, steps in (("ppo", args.ppo_steps), ("sac", args.sac_steps)):
-        rate, share = measure(algo, steps)
-        print(f"{algo}: {rate:7.0f} env steps/s during learn; env share of wall time {share:.0%}")
+    default_threads = torch.get_num_threads()
+    gym.logger.min_level = 40
+    print(f"torch {torch.__version__}, default threads {default_threads}")
+    print("algo          vec env   torch threads   env steps/s   env share")
+    for algo in args.algos:
+        steps = getattr(args, f"{algo}_steps")
+        for kind, threads in (("dummy", default_threads), ("batched", default_threads),
+                              ("batched", 1)):  # fmt: skip
+            torch.set_num_threads(threads)
+            rate, share = measure(algo, kind, steps)
+            print(f"{algo:<13} {kind:<9} {threads:>13} {rate:>13.0f} {share:>11.0%}", flush=True)
+        torch.set_num_threads(default_threads)
 
 
 if __name__ == "__main__":

@@ -171,7 +171,9 @@ def test_a_rerun_with_other_settings_is_refused(name, reference, tmp_path, no_po
 
 def test_another_package_version_is_refused(reference, tmp_path, no_pool, monkeypatch):
     out = copy_journal(reference, tmp_path)
-    monkeypatch.setattr(wg, "__version__", "99.0")
+    from wec_gym.sweeps import settings
+
+    monkeypatch.setattr(settings, "__version__", "99.0")
     with pytest.raises(ValueError, match=r"wec_gym_version: '0\.1\.0' in the journal, '99\.0'"):
         sweep_sea_states(wg.WECConfig.paper(), output=out, **SWEEP)
 

@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from training.train import load_hyperparams, parse_overrides, train
@@ -45,6 +46,33 @@ def test_a_short_run_writes_a_complete_run_directory(algo, tmp_path):
     rows = (run / "learning_curve.csv").read_text().splitlines()
     assert rows[0].startswith("timesteps,mean_load_power") and len(rows) >= 3
     assert float(rows[-1].split(",")[1]) > 0.0  # W delivered on the held-out wave
+
+
+def test_the_batched_and_the_dummy_vec_env_train_the_same_policy(tmp_path):
+    """Same seed, same hyperparameters: the batched env (default) and SB3's DummyVecEnv
+    of single envs give the same rollouts, so PPO ends with the same weights bit for bit,
+    and VecNormalize with the same statistics."""
+    import pickle
+
+    import torch
+    from stable_baselines3 import PPO
+
+    runs = {
+        name: _tiny("ppo", tmp_path / name, 256, vec_env=name) for name in ("batched", "dummy")
+    }
+    assert json.loads((runs["batched"] / "config.json").read_text())["vec_env"] == "batched"
+    weights = {name: PPO.load(run / "model.zip").policy.state_dict() for name, run in runs.items()}
+    assert weights["batched"].keys() == weights["dummy"].keys()
+    for key, value in weights["batched"].items():
+        assert torch.equal(value, weights["dummy"][key]), key
+    stats = {
+        name: pickle.loads((run / "vecnormalize.pkl").read_bytes()).obs_rms
+        for name, run in runs.items()
+    }
+    np.testing.assert_array_equal(stats["batched"].mean, stats["dummy"].mean)
+    np.testing.assert_array_equal(stats["batched"].var, stats["dummy"].var)
+    with pytest.raises(ValueError, match="vec_env must be one of"):
+        _tiny("ppo", tmp_path / "bad", 256, vec_env="subproc")
 
 
 def test_a_resumed_run_continues_its_step_count(tmp_path):
@@ -129,3 +157,10 @@ def test_full_benchmark_retrains_a_policy_from_its_recorded_command(tmp_path):
     config = json.loads((run / "config.json").read_text())
     assert config["command"] == command and config["total_timesteps"] == 128
     assert config["env_config"]["warmup"] == 10.0 and (run / "best_model.zip").is_file()
+
+
+@pytest.mark.parametrize("threads", [0, 1.5, True])
+def test_a_bad_torch_thread_count_is_refused_before_anything_is_written(threads, tmp_path):
+    with pytest.raises(ValueError, match=r"torch_threads must be an integer >= 1"):
+        train("ppo", run_dir=tmp_path / "run", torch_threads=threads)
+    assert not (tmp_path / "run").exists()

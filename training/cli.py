@@ -52,7 +52,7 @@ def parse_seeds(text: str) -> list[int]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``wec-gym train``."""
-    from .train import ALGORITHMS, DEFAULT_EVAL_SEEDS
+    from .train import ALGORITHMS, DEFAULT_EVAL_SEEDS, VEC_ENVS
 
     parser.add_argument(
         "--algo", choices=ALGORITHMS, nargs="+", required=True,
@@ -80,6 +80,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--timesteps", type=int, default=None, help="env steps (default: the file's)"
     )
+    parser.add_argument(
+        "--vec-env", choices=VEC_ENVS, default=VEC_ENVS[0],
+        help="batched: all training envs stepped in one compiled call (default); dummy: "
+        "stable-baselines3's DummyVecEnv of single envs (the same numbers, slower)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--torch-threads", type=int, default=1,
+        help="torch threads of the learner (1 is as fast or faster on two cores)",
+    )  # fmt: skip
     seeds = parser.add_mutually_exclusive_group()
     seeds.add_argument("--seed", type=int, default=0, help="seed of the run")
     seeds.add_argument(
@@ -271,6 +280,7 @@ def train_from_args(
         eval_freq=args.eval_freq, checkpoint_freq=args.checkpoint_freq,
         resume=args.resume if resume is None else resume,
         progress=(not args.no_progress) if progress is None else progress, command=command,
+        vec_env=args.vec_env, torch_threads=args.torch_threads,
     )  # fmt: skip
 
 

@@ -52,6 +52,8 @@ __all__ = [
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 #: Algorithms and the YAML file of each.
 ALGORITHMS = ("ppo", "sac", "recurrentppo")
+#: How the training envs run (see :func:`train`).
+VEC_ENVS = ("batched", "dummy")
 #: Wave seeds of the evaluations during training: held out from training (whose waves
 #: come from the training envs' own random streams) and from the benchmark's seeds.
 DEFAULT_EVAL_SEEDS = (900, 901, 902)
@@ -283,6 +285,8 @@ def train(
     progress: bool = True,
     command: str | None = None,
     on_evaluation: EvaluationHook | None = None,
+    vec_env: str = "batched",
+    torch_threads: int | None = None,
 ) -> Path:
     """Train a load controller and write its run directory (see the module docstring).
 
@@ -319,6 +323,15 @@ def train(
         with its learning-curve row (``timesteps``, ``mean_load_power`` [W], ...) once the
         checkpoint of that moment is written to ``checkpoint_dir``; Ray Tune trials
         report and checkpoint through it (:mod:`training.ray_runs`).
+    vec_env : {"batched", "dummy"}
+        How the ``n_envs`` training envs run: ``"batched"``, one
+        :class:`~wec_gym.envs.sb3_vec_env.WaveToWireVecEnv` that steps all plants in one
+        compiled call; ``"dummy"``, stable-baselines3's ``DummyVecEnv`` of single envs.
+        Both give the same observations, rewards and episode ends for the same seed.
+    torch_threads : int, optional
+        ``torch.set_num_threads`` for the learner (process-wide); default torch's own.
+        On two cores one thread is as fast for PPO and faster for SAC and recurrent PPO
+        (``benchmarks/bench_training.py``), and leaves the other core to a second run.
 
     Returns
     -------
@@ -326,8 +339,22 @@ def train(
         The run directory.
     """
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor, VecNormalize
 
+    if vec_env not in VEC_ENVS:
+        raise ValueError(f"vec_env must be one of {VEC_ENVS}; got {vec_env!r}")
+    if torch_threads is not None:
+        if (
+            isinstance(torch_threads, bool)
+            or not isinstance(torch_threads, int)
+            or torch_threads < 1
+        ):
+            raise ValueError(
+                f"torch_threads must be an integer >= 1 or None; got {torch_threads!r}"
+            )
+        import torch
+
+        torch.set_num_threads(torch_threads)
     run_dir = Path(run_dir)
     hp = load_hyperparams(algo, env_id, hyperparams_file)
     hp.update(overrides or {})
@@ -361,6 +388,7 @@ def train(
             "normalize": normalize,
         },
         "seed": int(seed),
+        "vec_env": vec_env,
         "total_timesteps": budget,
         "eval_seeds": [int(s) for s in eval_seeds],
         "package_version": wec_gym.__version__,
@@ -388,11 +416,20 @@ def train(
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
 
-    venv = make_vec_env(
-        env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
-        env_kwargs={**(spec.kwargs or {}), **env_kwargs},
-        wrapper_class=lambda env: gym.wrappers.TimeLimit(env, max_episode_steps=max_steps),
-    )  # fmt: skip
+    venv: VecEnv
+    if vec_env == "batched":
+        from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
+
+        venv = VecMonitor(
+            WaveToWireVecEnv(num_envs=n_envs, env_config=env_config, max_episode_steps=max_steps)
+        )
+        venv.seed(seed)
+    else:
+        venv = make_vec_env(
+            env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
+            env_kwargs={**(spec.kwargs or {}), **env_kwargs},
+            wrapper_class=lambda env: gym.wrappers.TimeLimit(env, max_episode_steps=max_steps),
+        )  # fmt: skip
     cls = _algorithm_class(algo)
     curve: list[dict[str, float]] = []
     tensorboard = _tensorboard_dir(run_dir)

@@ -20,6 +20,7 @@ from ..control import ConstantResistance, Predictor
 from ..envs.config import EnvConfig
 from ..envs.wave_to_wire import WaveToWireEnv
 from ..evaluation import EvaluationResult, evaluate, wrap_for
+from ..version import __version__
 from .references import ORACLE, REFERENCES, TUNED_CONSTANT, ReferenceLoads, reference_loads
 from .results import BenchmarkResult, BenchmarkRow, Trace
 from .suites import BenchmarkSuite, resolve_suite
@@ -162,8 +163,6 @@ def run_benchmark(
         If ``controllers`` is not a mapping, or a controller has no ``predict`` and is not
         a factory (or its factory returns no Predictor).
     """
-    from .. import __version__
-
     suite = resolve_suite(suite)
     checked = _check_controllers(controllers)
     if ceiling is not None and ceiling not in checked:

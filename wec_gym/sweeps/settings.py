@@ -17,6 +17,7 @@ import numpy as np
 from ..physics.config import WECConfig
 from ..physics.hydro import HydroData
 from ..physics.serialization import to_dict
+from ..version import __version__
 from .jobs import SWEEP_N_GRID
 
 __all__ = ["sweep_settings"]
@@ -89,8 +90,6 @@ def sweep_settings(
     dict
         JSON-ready: reading it back from JSON gives an equal dict.
     """
-    from .. import __version__
-
     settings = {
         "config": _config_record(config),
         "spectrum": spectrum,
