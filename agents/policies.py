@@ -55,6 +55,8 @@ CONFIG_FILE = "config.json"
 MODEL_FILE = "model.zip"
 BEST_MODEL_FILE = "best_model.zip"
 NORMALIZATION_FILE = "vecnormalize.pkl"
+#: The observation normalisation saved with the best model, at the same moment.
+BEST_NORMALIZATION_FILE = "best_vecnormalize.pkl"
 #: Learning-curve figure of a run directory, linked from the benchmark report.
 LEARNING_CURVE_FILE = "learning_curve.png"
 
@@ -297,7 +299,9 @@ def load_policy(path: str | Path, *, name: str | None = None, device: str = "cpu
     path : str or Path
         The run directory, or a model ``.zip`` inside one (the directory's
         ``config.json`` and ``vecnormalize.pkl`` are used with it). For a directory,
-        ``best_model.zip`` is taken if present, else ``model.zip``.
+        ``best_model.zip`` is taken if present, else ``model.zip``. ``best_model.zip``
+        is paired with ``best_vecnormalize.pkl``, the normalisation saved with it, where
+        that file exists; the final ``vecnormalize.pkl`` has moved on since.
     name : str, optional
         Name in tables and reports; default the run directory's name.
     device : str
@@ -357,6 +361,8 @@ def load_policy(path: str | Path, *, name: str | None = None, device: str = "cpu
     }
     model = algorithm.load(str(model_path), device=device, custom_objects=custom_objects)
     normalization_path = run_dir / NORMALIZATION_FILE
+    if model_path.name == BEST_MODEL_FILE and (run_dir / BEST_NORMALIZATION_FILE).is_file():
+        normalization_path = run_dir / BEST_NORMALIZATION_FILE  # the best model's own
     normalization = (
         ObservationNormalization.load(normalization_path) if normalization_path.is_file() else None
     )

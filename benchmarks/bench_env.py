@@ -51,7 +51,7 @@ def main() -> None:
     for name, e in [("env.step (unwrapped)", env), ("env.step (gymnasium.make)", None)]:
         if e is None:
             e = gym.make(
-                "wec_gym/WaveToWire-v0", episode_duration=args.steps * 0.25 + 10.0,
+                "wec_gym/WaveToWire-v1", episode_duration=args.steps * 0.25 + 10.0,
                 max_episode_steps=args.steps + 100,
             )  # fmt: skip
         e.reset(seed=0)

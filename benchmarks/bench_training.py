@@ -32,7 +32,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 import wec_gym  # noqa: F401  (registers the env)
 from training.train import load_hyperparams, parse_policy_kwargs
 
-ENV_ID = "wec_gym/WaveToWire-v0"
+ENV_ID = "wec_gym/WaveToWire-v1"
 ENV_KWARGS = {
     "ctrl_dt": 0.5,
     "observations": ("eta", "velocity", "dc_voltage", "position", "resistance"),
@@ -84,8 +84,8 @@ def measure(algo: str, kind: str, steps: int) -> tuple[float, float]:
     from stable_baselines3.common.vec_env import VecNormalize
 
     hp = load_hyperparams(algo, ENV_ID)
-    for key in ("n_timesteps", "normalize"):
-        hp.pop(key)
+    for key in ("n_timesteps", "normalize", "env_kwargs"):
+        hp.pop(key, None)
     policy = hp.pop("policy")
     n_envs = hp.pop("n_envs", 1)
     hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))

@@ -156,7 +156,7 @@ def test_train_on_ray_writes_a_complete_run_directory_per_seed(ray_address, tmp_
                  "--run-dir", str(tmp_path), "--ray", ray_address, *TINY_TRAIN])  # fmt: skip
     assert code == 0, capsys.readouterr().err
     for seed in (0, 1):
-        run = tmp_path / f"ppo-WaveToWire-v0-seed{seed}"
+        run = tmp_path / f"ppo-WaveToWire-v1-seed{seed}"
         assert RUN_FILES <= {p.name for p in run.iterdir()}, run
         config = json.loads((run / "config.json").read_text())
         assert config["seed"] == seed and config["total_timesteps"] == 128
@@ -199,7 +199,7 @@ def test_tune_writes_a_best_config_that_train_reads(ray_address, tmp_path, capsy
                  "--no-progress"])  # fmt: skip
     assert code == 0, capsys.readouterr().err
     assert "best config" in capsys.readouterr().out
-    hp = load_hyperparams("ppo", "wec_gym/WaveToWire-v0", out / "best.yml")
+    hp = load_hyperparams("ppo", "wec_gym/WaveToWire-v1", out / "best.yml")
     assert 1e-4 <= hp["learning_rate"] <= 1e-3 and hp["n_envs"] == 2 and hp["gamma"] == 0.9
     assert hp["policy_kwargs"] == "dict(net_arch=[64, 64])"
     table = (out / "trials.csv").read_text().splitlines()
@@ -267,7 +267,7 @@ assert "ray" not in sys.modules, sorted(m for m in sys.modules if m.startswith("
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
     runs = sorted(p.name for p in (tmp_path / "runs").iterdir())
-    assert runs == ["ppo-WaveToWire-v0-seed0", "ppo-WaveToWire-v0-seed1"]
+    assert runs == ["ppo-WaveToWire-v1-seed0", "ppo-WaveToWire-v1-seed1"]
 
 
 def test_a_worker_killed_mid_task_is_retried(ray_address, tmp_path):

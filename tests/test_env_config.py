@@ -106,9 +106,10 @@ def test_every_field_passes_through_gymnasium_make():
     assert gym.make(ENV_ID, env_config=cfg).unwrapped.env_config == cfg
     assert env.unwrapped.n_substeps == 1000 and env.observation_space.shape == (4,)
     _, info = env.reset(seed=0)
-    assert info["sea_state"] == cfg.sea_state
+    assert (info["Hs"], info["Tp"]) == (cfg.sea_state.Hs, cfg.sea_state.Tp)
+    assert env.unwrapped.current_sea_state == cfg.sea_state
     _, _, _, _, info = env.step(env.action_space.sample())
-    assert isinstance(info["sea_state"], wg.SeaState)
+    assert (info["Hs"], info["Tp"]) == (cfg.sea_state.Hs, cfg.sea_state.Tp)
 
 
 @pytest.mark.parametrize(
@@ -178,8 +179,8 @@ def test_regular_sea_draws_a_phase_per_seed_and_round_trips():
     env = WaveToWireEnv(env_config=cfg)
     first = [env.reset(seed=s)[0][0] for s in (0, 1, 0)]
     assert first[0] == first[2] and first[0] != first[1]  # same seed, same phase
-    sea = env.reset(seed=3)[1]["sea_state"]
-    assert (sea.Hs, sea.Tp) == (pytest.approx(0.8), pytest.approx(2 * np.pi / 0.8))
+    info = env.reset(seed=3)[1]
+    assert (info["Hs"], info["Tp"]) == (pytest.approx(0.8), pytest.approx(2 * np.pi / 0.8))
     with pytest.raises(ValueError, match=r"amplitude|omega|steep"):
         RegularSea(amplitude=15.0, omega=0.8)
     with pytest.raises(ValueError, match="omega"):

@@ -31,7 +31,7 @@ def test_design_names_work_as_documented():
     assert "radiation_damping" in hydro.to_xarray()
     opt = wg.optimize_load(cfg2, wave, duration=60.0, tol=0.1)
     assert opt.R > 0 and opt.power > 0 and len(opt.history) > 0
-    env = gymnasium.make("wec_gym/WaveToWire-v0")
+    env = gymnasium.make("wec_gym/WaveToWire-v1")
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
     env.close()

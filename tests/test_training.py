@@ -114,30 +114,50 @@ def test_ctrl_c_leaves_a_loadable_checkpoint(tmp_path):
 
 
 def test_hyperparameter_files_and_overrides():
-    hp = load_hyperparams("ppo", "wec_gym/WaveToWire-v0")
+    hp = load_hyperparams("ppo", "wec_gym/WaveToWire-v1")
     assert hp["policy"] == "MlpPolicy" and hp["gamma"] == 0.9 and hp["normalize"] is True
-    assert load_hyperparams("ppo", "wec_gym/WaveToWireScatter-v0")["n_timesteps"] > 0
+    assert load_hyperparams("ppo", "wec_gym/WaveToWireScatter-v1")["n_timesteps"] > 0
     assert parse_overrides(["gamma=0.95", "net=[64, 64]"]) == {"gamma": 0.95, "net": [64, 64]}
     with pytest.raises(ValueError, match="key=value"):
         parse_overrides(["gamma"])
     with pytest.raises(ValueError, match="algo"):
-        load_hyperparams("dqn", "wec_gym/WaveToWire-v0")
+        load_hyperparams("dqn", "wec_gym/WaveToWire-v1")
     with pytest.raises(ValueError, match="no entry for env_id"):
         load_hyperparams("sac", "CartPole-v1")
 
 
 def test_the_zoo_hyperparameter_file_trains_through_rl_zoo3(tmp_path):
+    """rl_zoo3 trains from the YAML, and its episodes end where the env truncates itself."""
     pytest.importorskip("rl_zoo3")
     conf = Path(__file__).parents[1] / "training" / "hyperparams" / "ppo.yml"
     out = subprocess.run(
-        [sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "wec_gym/WaveToWire-v0",
+        [sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "wec_gym/WaveToWire-v1",
          "--gym-packages", "wec_gym", "-conf", str(conf), "-n", "256", "--eval-freq", "-1",
          "--log-folder", str(tmp_path), "--hyperparams", "n_envs:2", "n_steps:64",
-         "batch_size:64", "--env-kwargs", "warmup:10.0", "episode_duration:30.0"],
+         "batch_size:64", "--env-kwargs", "ctrl_dt:0.5", "warmup:10.0",
+         "episode_duration:16.0"],
         capture_output=True, text=True, timeout=300, check=False,
     )  # fmt: skip
     assert out.returncode == 0, out.stderr[-2000:]
-    assert list(tmp_path.glob("ppo/wec_gym-WaveToWire-v0_1/*.zip"))
+    run = tmp_path / "ppo" / "wec_gym-WaveToWire-v1_1"
+    assert list(run.glob("*.zip"))
+    lengths = [
+        int(row.split(",")[1])
+        for monitor in run.glob("*.monitor.csv")
+        for row in monitor.read_text().splitlines()[2:]
+    ]
+    assert lengths and set(lengths) == {32}  # 16 s at 0.5 s, no time limit of rl_zoo3's
+
+
+def test_the_yaml_task_is_the_shipped_specialists():
+    """python -m rl_zoo3.train -conf training/hyperparams/ppo.yml trains what ships."""
+    from wec_gym.envs import ENV_ID, EnvConfig
+
+    shipped = Path(__file__).parents[1] / "wec_gym" / "data" / "policies"
+    for algo, policy in (("ppo", "ppo-specialist"), ("sac", "sac-specialist")):
+        task = EnvConfig(**load_hyperparams(algo, ENV_ID)["env_kwargs"])
+        recorded = json.loads((shipped / policy / "config.json").read_text())["env_config"]
+        assert task == EnvConfig.from_dict(recorded), policy
 
 
 def test_full_benchmark_retrains_a_policy_from_its_recorded_command(tmp_path):
@@ -164,3 +184,26 @@ def test_a_bad_torch_thread_count_is_refused_before_anything_is_written(threads,
     with pytest.raises(ValueError, match=r"torch_threads must be an integer >= 1"):
         train("ppo", run_dir=tmp_path / "run", torch_threads=threads)
     assert not (tmp_path / "run").exists()
+
+
+def test_the_best_model_is_loaded_with_its_own_normalisation(tmp_path):
+    """load_policy pairs best_model.zip with best_vecnormalize.pkl, not the final stats."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.policies import load_policy
+    from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
+
+    run = _tiny("ppo", tmp_path / "run", 256)
+    from wec_gym.envs import EnvConfig
+
+    recorded = json.loads((run / "config.json").read_text())["env_config"]
+    venv = WaveToWireVecEnv(num_envs=1, env_config=EnvConfig.from_dict(recorded))
+    best = VecNormalize.load(str(run / "best_vecnormalize.pkl"), venv)
+    best_mean = best.obs_rms.mean.copy()
+    best.obs_rms.mean = best_mean + 1.0  # the final stats, moved on
+    best.save(str(run / "vecnormalize.pkl"))
+    policy = load_policy(run)
+    assert policy.metadata["model_file"] == "best_model.zip"
+    np.testing.assert_array_equal(policy.normalization.mean, best_mean)
+    last = load_policy(run / "model.zip")
+    np.testing.assert_array_equal(last.normalization.mean, best_mean + 1.0)

@@ -17,11 +17,11 @@ from wec_gym.envs.actions import (
 )
 from wec_gym.physics.batch import PlantBatch
 
-# tiny episodes: 50 substeps per step; the wave tables (warmup + episode_duration +
-# 10 ctrl_dt = 1.05 s) run out at the 11th step, so episodes of 14 steps also take the
+# tiny episodes of 14 steps of 50 substeps; the fixture simulator_calls shortens the
+# wave tables so that they run out at the 4th step, and the intervals after it take the
 # path through the plants' own simulators
-TINY = dict(ctrl_dt=0.05, warmup=0.5, episode_duration=0.05, n_components=10)
 STEPS = 14
+TINY = dict(ctrl_dt=0.05, warmup=0.5, episode_duration=STEPS * 0.05, n_components=10)
 ALL_SIGNALS = ("eta", "velocity", "dc_voltage", "position", "resistance", "dc_current")
 
 
@@ -41,7 +41,16 @@ def action_sequence(n_envs, n_steps, seed=0):
 
 @pytest.fixture
 def simulator_calls(monkeypatch):
-    """Counts the intervals that went through a plant's own simulator."""
+    """Counts the intervals that went through a plant's own simulator, with the wave
+    tables of every env made 1 s shorter than the episode needs."""
+    from wec_gym.envs import wave_to_wire
+
+    simulator = wave_to_wire.Simulator
+
+    def short_tables(*args, horizon, **kwargs):
+        return simulator(*args, horizon=horizon - 1.0, **kwargs)
+
+    monkeypatch.setattr(wave_to_wire, "Simulator", short_tables)
     calls = []
     original = PlantBatch.run_on_simulator
 
@@ -58,7 +67,8 @@ def test_make_vec_returns_the_batched_env_for_both_ids():
         envs = gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", **TINY)
         assert isinstance(envs.unwrapped, WaveToWireVectorEnv)
         assert envs.metadata["autoreset_mode"] is AutoresetMode.NEXT_STEP
-        assert envs.unwrapped.max_episode_steps == gym.spec(env_id).max_episode_steps == 1200
+        assert envs.unwrapped.max_episode_steps is None  # it truncates itself
+        assert envs.unwrapped.episode_steps == STEPS
         single = gym.make(env_id, **TINY)
         assert envs.single_observation_space == single.observation_space
         assert envs.single_action_space == single.action_space
@@ -78,7 +88,7 @@ def test_make_vec_returns_the_batched_env_for_both_ids():
 )
 def test_gymnasium_api_equals_single_envs_bit_for_bit(env_id, options, simulator_calls):
     n_envs, n_steps = 3, 2 * STEPS + 3
-    kwargs = dict(TINY, max_episode_steps=STEPS, **options)
+    kwargs = dict(TINY, **options)
     envs = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", **kwargs)
     singles = [gym.make(env_id, **kwargs) for _ in range(n_envs)]
     obs, info = envs.reset(seed=11)
@@ -86,7 +96,7 @@ def test_gymnasium_api_equals_single_envs_bit_for_bit(env_id, options, simulator
         o, single_info = env.reset(seed=11 + i)
         assert same(obs[i], o)
         assert info["_time"][i] and same(info["time"][i].item(), single_info["time"])
-        assert info["sea_state"][i] == single_info["sea_state"]
+        assert same(info["Hs"][i].item(), single_info["Hs"])
     autoreset = [False] * n_envs
     episode_ends = 0
     for actions in action_sequence(n_envs, n_steps):
@@ -105,7 +115,7 @@ def test_gymnasium_api_equals_single_envs_bit_for_bit(env_id, options, simulator
             for key, value in single_info.items():
                 assert info[f"_{key}"][i], key
                 got = info[key][i]
-                assert got == value if key == "sea_state" else same(got.item(), value), key
+                assert same(got.item(), value), key
             for key in info:
                 if not key.startswith("_") and key not in single_info:
                     assert not info[f"_{key}"][i]
@@ -122,12 +132,9 @@ def test_sb3_api_equals_dummy_vec_env_bit_for_bit(simulator_calls):
 
     n_envs, n_steps = 2, 2 * STEPS + 2
     kwargs = dict(TINY, observations=ALL_SIGNALS, history=2)
-    dummy = DummyVecEnv(
-        [lambda: gym.make(SCATTER_ENV_ID, max_episode_steps=STEPS, **kwargs)] * n_envs
-    )
+    dummy = DummyVecEnv([lambda: gym.make(SCATTER_ENV_ID, **kwargs)] * n_envs)
     batched = WaveToWireVecEnv(
         num_envs=n_envs,
-        max_episode_steps=STEPS,
         sea_state=wec_gym.envs.TRAINING_SCATTER,
         **kwargs,
     )
@@ -143,7 +150,7 @@ def test_sb3_api_equals_dummy_vec_env_bit_for_bit(simulator_calls):
         for info, info_d in zip(infos, infos_d, strict=True):
             assert info.keys() == info_d.keys()
             for key, value in info_d.items():
-                assert value == info[key] if key == "sea_state" else same(info[key], value), key
+                assert same(info[key], value), key
         assert batched.reset_infos == dummy.reset_infos
     assert len(simulator_calls) == 2 * n_envs
 
@@ -216,7 +223,7 @@ def test_reset_mask_resets_only_the_masked_envs():
     stepped = envs.observations
     again, info = envs.reset(seed=[0, None], options={"reset_mask": np.array([True, False])})
     assert same(again[0], obs[0]) and same(again[1], stepped[1])
-    assert info["_sea_state"].tolist() == [True, False]
+    assert info["_Hs"].tolist() == [True, False]
 
 
 def test_bad_actions_and_arguments_raise():

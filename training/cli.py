@@ -59,8 +59,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="algorithm; several make one run each",
     )  # fmt: skip
     parser.add_argument(
-        "--env", default="wec_gym/WaveToWire-v0",
-        help="env id (wec_gym/WaveToWire-v0: one sea state; wec_gym/WaveToWireScatter-v0: "
+        "--env", default="wec_gym/WaveToWire-v1",
+        help="env id (wec_gym/WaveToWire-v1: one sea state; wec_gym/WaveToWireScatter-v1: "
         "the generalist's scatter)",
     )  # fmt: skip
     parser.add_argument(
@@ -125,7 +125,7 @@ def add_tune_arguments(parser: argparse.ArgumentParser) -> None:
     from .train import ALGORITHMS, DEFAULT_EVAL_SEEDS
 
     parser.add_argument("--algo", choices=ALGORITHMS, required=True, help="algorithm")
-    parser.add_argument("--env", default="wec_gym/WaveToWire-v0", help="env id")
+    parser.add_argument("--env", default="wec_gym/WaveToWire-v1", help="env id")
     parser.add_argument(
         "-conf", "--conf-file", type=Path, default=None,
         help="base hyperparameter YAML (default: training/hyperparams/<algo>.yml)",

@@ -175,7 +175,7 @@ def _raise_errors(results: Any) -> None:
 # -------------------------------------------------------------- train on Ray
 def train_on_ray(
     runs: Sequence[Mapping[str, Any]],
-    env_id: str = "wec_gym/WaveToWire-v0",
+    env_id: str = "wec_gym/WaveToWire-v1",
     *,
     storage_path: str | Path,
     overrides: Mapping[str, Any] | None = None,
@@ -313,7 +313,7 @@ class TuneSummary(dict):
 
 def tune_hyperparameters(
     algo: str,
-    env_id: str = "wec_gym/WaveToWire-v0",
+    env_id: str = "wec_gym/WaveToWire-v1",
     *,
     output: str | Path,
     space: Mapping[str, Any] | None = None,

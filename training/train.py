@@ -59,8 +59,6 @@ VEC_ENVS = ("batched", "dummy")
 DEFAULT_EVAL_SEEDS = (900, 901, 902)
 #: ``on_evaluation(row, checkpoint_dir)`` of :func:`train`.
 EvaluationHook = Callable[[dict[str, float], Path], None]
-#: rl-baselines3-zoo keys that are not arguments of the algorithm.
-_ZOO_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "frame_stack", "env_wrapper")
 
 
 def load_hyperparams(algo: str, env_id: str, path: str | Path | None = None) -> dict[str, Any]:
@@ -270,7 +268,7 @@ def save_checkpoint(model: Any, run_dir: Path, curve: list[dict[str, float]]) ->
 
 def train(
     algo: str,
-    env_id: str = "wec_gym/WaveToWire-v0",
+    env_id: str = "wec_gym/WaveToWire-v1",
     *,
     run_dir: str | Path,
     hyperparams_file: str | Path | None = None,
@@ -295,7 +293,7 @@ def train(
     algo : {"ppo", "sac", "recurrentppo"}
         Algorithm.
     env_id : str
-        Gymnasium id of the env (``wec_gym/WaveToWire-v0``, ``wec_gym/WaveToWireScatter-v0``).
+        Gymnasium id of the env (``wec_gym/WaveToWire-v1``, ``wec_gym/WaveToWireScatter-v1``).
     run_dir : str or Path
         Where to write the run.
     hyperparams_file : str or Path, optional
@@ -303,7 +301,9 @@ def train(
     overrides : mapping, optional
         Hyperparameters replacing the file's (``n_timesteps``, ``n_envs``, ``gamma``...).
     env_kwargs : mapping, optional
-        Env arguments beyond the registered ones (fields of ``EnvConfig``).
+        Env arguments beyond the registered ones (fields of ``EnvConfig``), on top of
+        the YAML entry's ``env_kwargs`` (the task the file trains; a key given here
+        replaces the file's).
     total_timesteps : int, optional
         Env steps to train; default the file's ``n_timesteps``.
     seed : int
@@ -374,9 +374,11 @@ def train(
             raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
     hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
     spec = gym.spec(env_id)
-    env_kwargs = _env_objects(env_kwargs or {})
+    task = hp.pop("env_kwargs", None) or {}  # the YAML's task, as rl_zoo3 reads it
+    if not isinstance(task, Mapping):
+        raise ValueError(f"hyperparameter env_kwargs must be a mapping; got {task!r}")
+    env_kwargs = _env_objects({**task, **(env_kwargs or {})})
     env_config = EnvConfig(**{**(spec.kwargs or {}), **env_kwargs})
-    max_steps = env_config.episode_steps
     config = {
         "algo": algo,
         "env_id": env_id,
@@ -420,15 +422,12 @@ def train(
     if vec_env == "batched":
         from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
 
-        venv = VecMonitor(
-            WaveToWireVecEnv(num_envs=n_envs, env_config=env_config, max_episode_steps=max_steps)
-        )
+        venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
         venv.seed(seed)
     else:
         venv = make_vec_env(
             env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
             env_kwargs={**(spec.kwargs or {}), **env_kwargs},
-            wrapper_class=lambda env: gym.wrappers.TimeLimit(env, max_episode_steps=max_steps),
         )  # fmt: skip
     cls = _algorithm_class(algo)
     curve: list[dict[str, float]] = []

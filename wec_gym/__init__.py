@@ -1,6 +1,6 @@
 """wec-gym: a validated wave-to-wire model of a point-absorber wave energy converter."""
 
-from . import envs  # registers wec_gym/WaveToWire-v0
+from . import envs  # registers wec_gym/WaveToWire-v1
 from .envs import EnvConfig, ObservationLayout, SeaState, SeaStateDistribution, WaveToWireEnv
 from .evaluation import EvaluationResult, Predictor, evaluate
 from .optimize import LoadOptimum, optimize_load, sweep_sea_states

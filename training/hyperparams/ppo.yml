@@ -1,8 +1,11 @@
 # PPO for the load-control env, in rl-baselines3-zoo's format (one entry per env id).
-# Also usable as: python -m rl_zoo3.train --algo ppo --env wec_gym/WaveToWire-v0 \
+# Also usable as: python -m rl_zoo3.train --algo ppo --env wec_gym/WaveToWire-v1 \
 #   --gym-packages wec_gym -conf training/hyperparams/ppo.yml
 # gamma 0.9: the gain from modulating the resistance shows within half a wave period.
-wec_gym/WaveToWire-v0:
+wec_gym/WaveToWire-v1:
+  env_kwargs:
+    ctrl_dt: 0.5
+    observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
   n_envs: 8
@@ -17,7 +20,10 @@ wec_gym/WaveToWire-v0:
   clip_range: 0.2
   policy_kwargs: "dict(net_arch=[64, 64])"
 
-wec_gym/WaveToWireScatter-v0:
+wec_gym/WaveToWireScatter-v1:
+  env_kwargs:
+    ctrl_dt: 0.5
+    observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 5e5
   policy: 'MlpPolicy'
   n_envs: 8

@@ -1,7 +1,10 @@
 # Recurrent PPO (sb3-contrib) for the load-control env, in rl-baselines3-zoo's format
 # (rl_zoo3 calls the algorithm "ppo_lstm"): the LSTM may infer the wave's phase and the
 # sea state from what it has observed.
-wec_gym/WaveToWire-v0:
+wec_gym/WaveToWire-v1:
+  env_kwargs:
+    ctrl_dt: 0.5
+    observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 3e5
   policy: 'MlpLstmPolicy'
   n_envs: 8

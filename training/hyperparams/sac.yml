@@ -1,6 +1,9 @@
 # SAC for the load-control env, in rl-baselines3-zoo's format. A small network and one
 # gradient step per 8 env steps keep it affordable on a CPU.
-wec_gym/WaveToWire-v0:
+wec_gym/WaveToWire-v1:
+  env_kwargs:
+    ctrl_dt: 0.5
+    observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 5e4
   policy: 'MlpPolicy'
   n_envs: 1

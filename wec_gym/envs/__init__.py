@@ -1,6 +1,9 @@
 """Gymnasium environments of the wave-to-wire model.
 
-Importing :mod:`wec_gym` registers ``wec_gym/WaveToWire-v0`` (idempotently).
+Importing :mod:`wec_gym` registers ``wec_gym/WaveToWire-v1`` and
+``wec_gym/WaveToWireScatter-v1`` (idempotently). Their v0 ids are no longer registered:
+``gymnasium.make`` of a v0 id raises Gymnasium's ``DeprecatedEnv`` naming v1 (the
+version history is in :class:`WaveToWireEnv`'s docstring).
 """
 
 from __future__ import annotations
@@ -34,9 +37,9 @@ __all__ = [
     "resistance_to_action",
 ]
 
-ENV_ID = "wec_gym/WaveToWire-v0"
+ENV_ID = "wec_gym/WaveToWire-v1"
 #: The generalist's env: a sea state drawn at every reset from :data:`TRAINING_SCATTER`.
-SCATTER_ENV_ID = "wec_gym/WaveToWireScatter-v0"
+SCATTER_ENV_ID = "wec_gym/WaveToWireScatter-v1"
 #: The generalist's training scatter: Pierson-Moskowitz seas, Hs 0.5-3 m and Tp 5-11 s,
 #: equally weighted (inside the shipped sweep's grid, every one below the breaking
 #: steepness).
@@ -44,21 +47,20 @@ TRAINING_SCATTER = SeaStateDistribution.scatter(Hs=(0.5, 1.0, 2.0, 3.0), Tp=(5.0
 
 
 def register() -> None:
-    """Register ``wec_gym/WaveToWire-v0`` and ``wec_gym/WaveToWireScatter-v0``, once, each
-    with :class:`WaveToWireVectorEnv` as its vector entry point."""
+    """Register ``wec_gym/WaveToWire-v1`` and ``wec_gym/WaveToWireScatter-v1``, once, each
+    with :class:`WaveToWireVectorEnv` as its vector entry point and no time limit (the env
+    truncates itself after ``episode_duration``)."""
     if ENV_ID not in gym.registry:
         gym.register(
             id=ENV_ID,
             entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
             vector_entry_point="wec_gym.envs.vector:WaveToWireVectorEnv",
-            max_episode_steps=MAX_EPISODE_STEPS,
         )
     if SCATTER_ENV_ID not in gym.registry:
         gym.register(
             id=SCATTER_ENV_ID,
             entry_point="wec_gym.envs.wave_to_wire:WaveToWireEnv",
             vector_entry_point="wec_gym.envs.vector:WaveToWireVectorEnv",
-            max_episode_steps=MAX_EPISODE_STEPS,
             kwargs={"sea_state": TRAINING_SCATTER},
         )
 

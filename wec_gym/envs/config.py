@@ -22,8 +22,9 @@ from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
 __all__ = ["MAX_EPISODE_STEPS", "EnvConfig"]
 
-#: Default episode length in control steps, the registered time limit (300 s at the
-#: default ctrl_dt = 0.25 s; it does not follow ``ctrl_dt`` or ``episode_duration``).
+#: Episode length in control steps at the defaults (300 s at ``ctrl_dt`` = 0.25 s). The v1
+#: env truncates itself after ``episode_duration`` (:attr:`EnvConfig.episode_steps`); v0
+#: was registered with this limit whatever its ``ctrl_dt``.
 MAX_EPISODE_STEPS = 1200
 
 

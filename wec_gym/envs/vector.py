@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from ..physics.batch import PlantBatch, plant_control_interval, run_threaded
 from ..physics.kernel_interface import compiled_entry
 from .actions import compiled_action_to_resistance, compiled_resistance_to_action
-from .config import MAX_EPISODE_STEPS, EnvConfig
+from .config import EnvConfig
 from .observations import push_sample
 from .wave_to_wire import WaveToWireEnv, interval_outcome
 
@@ -68,7 +68,7 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
     those of its own ``gymnasium.make`` env bit for bit.
 
     Made by ``gymnasium.make_vec(id, num_envs, vectorization_mode="vector_entry_point")``
-    for ``wec_gym/WaveToWire-v0`` and ``wec_gym/WaveToWireScatter-v0``, or directly.
+    for ``wec_gym/WaveToWire-v1`` and ``wec_gym/WaveToWireScatter-v1``, or directly.
     :class:`~wec_gym.envs.sb3_vec_env.WaveToWireVecEnv` adapts it to stable-baselines3.
 
     ## Autoreset
@@ -80,14 +80,15 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
 
     ## Episode end
 
-    As the single env through ``gymnasium.make``: no termination; truncation after
-    ``max_episode_steps`` steps (the registration's 1200 by default; ``None`` for none).
+    As the single env: no termination; each sub-env truncates itself after
+    ``episode_duration`` (``env_config.episode_steps`` steps), or after
+    ``max_episode_steps`` steps where that is given and earlier.
 
     ## Info
 
     The single env's keys, each an array over the sub-envs with its ``"_key"`` mask
-    (Gymnasium's vector convention): the interval's keys are masked off for sub-envs
-    being reset, whose ``"sea_state"`` and ``"time"`` are those of the reset.
+    (Gymnasium's vector convention); a sub-env being reset has its reset's ``info`` in
+    the same keys (reset and step have the same keys, numbers only).
 
     ## Arguments
 
@@ -95,7 +96,7 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
     |----------|---------|---------|
     | ``num_envs`` | 8 | sub-envs |
     | ``env_config`` and ``EnvConfig`` fields | ``EnvConfig()`` | as ``WaveToWireEnv`` |
-    | ``max_episode_steps`` | 1200 | steps before truncation (``None``: never) |
+    | ``max_episode_steps`` | None | an earlier truncation [steps] (``None``: the episode's) |
     | ``num_threads`` | 1 | numba threads of the step (1: one after the other) |
 
     The sub-envs are ``envs``; :meth:`call`, :meth:`get_attr` and :meth:`set_attr` reach
@@ -108,7 +109,7 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
 
     >>> import gymnasium as gym
     >>> import wec_gym  # registers the environments
-    >>> envs = gym.make_vec("wec_gym/WaveToWire-v0", num_envs=4,
+    >>> envs = gym.make_vec("wec_gym/WaveToWire-v1", num_envs=4,
     ...                     vectorization_mode="vector_entry_point")
     >>> obs, info = envs.reset(seed=0)
     >>> obs, rewards, terminations, truncations, info = envs.step(envs.action_space.sample())
@@ -121,7 +122,7 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         num_envs: int = 8,
         env_config: EnvConfig | dict[str, Any] | None = None,
         *,
-        max_episode_steps: int | None = MAX_EPISODE_STEPS,
+        max_episode_steps: int | None = None,
         num_threads: int = 1,
         render_mode: str | None = None,
         **fields: Any,
@@ -145,6 +146,10 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         self.envs = [first] + [WaveToWireEnv(env_config=cfg) for _ in range(int(num_envs) - 1)]
         self.num_envs = n = int(num_envs)
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        #: Steps after which a sub-env's episode is truncated.
+        self.episode_steps = cfg.episode_steps
+        if self.max_episode_steps is not None:
+            self.episode_steps = min(self.episode_steps, self.max_episode_steps)
         self.batch = PlantBatch(n, num_threads=num_threads)
         self.num_threads = self.batch.num_threads
         self.render_mode = None
@@ -162,7 +167,8 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         self._scales, self._sources = layout.scales(), layout.sources()
         self._history = np.zeros((n, cfg.history, len(cfg.observations)))
         self._observation = np.zeros((n, layout.size), dtype=np.float32)
-        self._sea_states = np.full(n, None, dtype=object)
+        self._Hs = np.zeros(n)
+        self._Tp = np.zeros(n)
         self._elapsed_steps = np.zeros(n, dtype=np.int64)
         self._autoreset = np.zeros(n, dtype=np.bool_)
         self._loaded = np.zeros(n, dtype=np.bool_)
@@ -182,7 +188,8 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         self.batch.load(i, env.simulator)
         self._history[i] = env.observation_history
         self._observation[i] = observation
-        self._sea_states[i] = env.current_sea_state
+        assert env.current_sea_state is not None
+        self._Hs[i], self._Tp[i] = env.current_sea_state.Hs, env.current_sea_state.Tp
         self._elapsed_steps[i] = 0
         self._autoreset[i] = False
         self._loaded[i] = True
@@ -241,9 +248,7 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         run_threaded(self._step_entry, arguments, self.num_threads)
         batch.commit(mode == STEP, n_steps)
         self._elapsed_steps[stepping] += 1
-        truncations = np.zeros(n, dtype=np.bool_)
-        if self.max_episode_steps is not None:
-            truncations = stepping & (self._elapsed_steps >= self.max_episode_steps)
+        truncations = stepping & (self._elapsed_steps >= self.episode_steps)
         idle = ~stepping
         work = batch.work_delta.T.copy()
         work[:, idle] = 0.0
@@ -251,9 +256,9 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         series[:, idle] = 0.0
         resistance = np.where(stepping, batch.resistance, 0.0)
         time = np.where(stepping, batch.step_index * batch.dt, 0.0)
-        sea_states = np.where(stepping, self._sea_states, np.full(n, None, dtype=object))
+        Hs, Tp = np.where(stepping, self._Hs, 0.0), np.where(stepping, self._Tp, 0.0)
         rewards, info = interval_outcome(
-            list(work), series, resistance, time, sea_states, self.ctrl_dt, self.reward_scale
+            list(work), series, resistance, time, Hs, Tp, self.ctrl_dt, self.reward_scale
         )
         return rewards, truncations, info
 

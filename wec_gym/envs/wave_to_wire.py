@@ -20,6 +20,7 @@ from ..physics.kernel_interface import (
     WORK_TERMS,
     compiled_entry,
 )
+from ..physics.serialization import from_dict
 from ..physics.simulator import Simulator
 from ..physics.waves import RealisedWave
 from .actions import action_to_resistance, resistance_to_action
@@ -30,6 +31,7 @@ from .sea_states import RegularSea, SeaState, SeaStateDistribution
 __all__ = [
     "DEFAULT_OBSERVATIONS",
     "OBSERVABLES",
+    "RESET_OPTIONS",
     "EnvConfig",
     "ObservationLayout",
     "SeaState",
@@ -41,16 +43,23 @@ __all__ = [
 ]
 
 
+#: The keys ``reset(options=...)`` accepts.
+RESET_OPTIONS = ("sea_state",)
+
+
 def interval_outcome(
     work: Sequence[Any] | NDArray[Any],
     series: Sequence[Any] | NDArray[Any],
     resistance: Any,
     time: Any,
-    sea_state: Any,
+    Hs: Any,
+    Tp: Any,
     ctrl_dt: float,
     reward_scale: float,
 ) -> tuple[Any, dict[str, Any]]:
     """The reward and ``info`` of one control interval, for one plant or a batch.
+
+    With zero work it is also the ``info`` of a reset (the same keys at reset and step).
 
     Every argument but the last two is a plain number (one env) or an array with one
     entry per plant (the batched env): the same expressions serve both.
@@ -66,8 +75,9 @@ def interval_outcome(
         Load resistance held [ohm].
     time : float or ndarray
         Time at the interval's end [s].
-    sea_state : SeaState, RegularSea or ndarray of them
-        The episode's sea state.
+    Hs, Tp : float or ndarray
+        The episode's sea state: significant wave height [m] and peak period [s] (of a
+        regular sea: its wave height and period).
     ctrl_dt : float
         Control interval [s].
     reward_scale : float
@@ -86,7 +96,8 @@ def interval_outcome(
     info["mean_mechanical_power"] = work[PTO_WORK] / ctrl_dt
     info["resistance"] = resistance
     info["time"] = time
-    info["sea_state"] = sea_state
+    info["Hs"] = Hs
+    info["Tp"] = Tp
     info["position"] = series[POSITION]
     info["dc_voltage"] = series[DC_VOLTAGE]
     return load_energy * reward_scale, info
@@ -142,13 +153,16 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ## Rewards
 
     The energy delivered to the load during the interval, times ``reward_scale``
-    (default 1e-3: kJ). ``info`` carries, under stable keys, the interval's energies in J
-    (``"load_energy"``, ``"pto_work"``, ``"excitation_work"``, ``"radiated_energy"``,
-    ``"stator_copper_loss"``, ``"cable_copper_loss"``, ``"diode_loss"``, ``"numerical_dissipation"``, ``"emf_work"``,
-    ``"extra_work"``), ``"mean_load_power"`` and ``"mean_mechanical_power"`` in W,
-    ``"resistance"`` in ohm, ``"position"`` (heave at the interval's end) in m,
-    ``"dc_voltage"`` (at the interval's end) in V, ``"time"`` in s and ``"sea_state"`` (the episode's
-    :class:`SeaState`; ``reset`` returns ``"sea_state"`` and ``"time"`` too).
+    (default 1e-3: kJ). ``info`` holds numbers only, under the same keys at reset and at
+    every step: the interval's energies in J (``"load_energy"``, ``"pto_work"``,
+    ``"excitation_work"``, ``"radiated_energy"``, ``"stator_copper_loss"``,
+    ``"cable_copper_loss"``, ``"diode_loss"``, ``"numerical_dissipation"``,
+    ``"emf_work"``, ``"extra_work"``; 0 at reset), ``"mean_load_power"`` and
+    ``"mean_mechanical_power"`` in W (0 at reset), ``"resistance"`` in ohm (the warm-up
+    resistance at reset), ``"position"`` (heave at the interval's end) in m,
+    ``"dc_voltage"`` (at the interval's end) in V, ``"time"`` in s, and the episode's sea
+    state as ``"Hs"`` [m] and ``"Tp"`` [s] (a regular sea: its wave height and period;
+    the sea state itself is ``env.current_sea_state``).
 
     ## Starting state
 
@@ -160,10 +174,20 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     ## Episode end
 
-    No termination in normal operation. Truncation by the time limit set at
-    registration: 1200 steps (300 s at the default ``ctrl_dt``); pass
-    ``max_episode_steps`` to ``gymnasium.make`` for another length. A numerical failure
-    raises ``FloatingPointError`` rather than returning NaN.
+    No termination in normal operation. The env truncates itself after
+    ``episode_duration`` (``env_config.episode_steps`` control intervals; 1200 at the
+    defaults), through every entry point (``gymnasium.make``, ``make_vec``, rl_zoo3,
+    ``wec-gym train``); a ``max_episode_steps`` given to ``gymnasium.make`` can only end
+    episodes earlier. A numerical failure raises ``FloatingPointError`` rather than
+    returning NaN.
+
+    ## Reset options
+
+    ``reset(options={"sea_state": sea})`` runs the episode in ``sea`` (a
+    :class:`SeaState` or :class:`RegularSea`, or its plain data as in
+    ``EnvConfig.to_dict()``'s ``"sea_state"``) instead of drawing
+    from the env's sea state; it is checked as the env's own sea state is (the BEM
+    data's frequency range, the water depth). The RNG still draws the wave realisation.
 
     ## Arguments
 
@@ -182,22 +206,32 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     | ``observations`` | eta, velocity, dc_voltage | observed signals (table above) |
     | ``history`` | 1 | samples of each signal in the observation |
     | ``warmup`` | 60 s | simulated time before the first observation |
-    | ``episode_duration`` | 300 s | time the wave is tabulated for (it extends itself) |
+    | ``episode_duration`` | 300 s | episode length; the env truncates itself after it |
     | ``sea_state_drift`` | 0 | relative change of the wave amplitude per hour |
     | ``n_components`` | 200 | harmonic components of the irregular wave |
     | ``render_mode`` | None | ``"rgb_array"`` for plotted frames |
 
     ## Version history
 
-    - v0: initial release; the configuration object, observation layout and
-      ``info["sea_state"]`` as a ``SeaState`` came later within v0, with the same
-      dynamics and rewards.
+    - v1: the env truncates itself after ``episode_duration`` (v0 relied on the
+      registration's limit of 1200 steps, 600 s at ``ctrl_dt`` 0.5 s, and
+      ``wec-gym train`` added its own); ``reset(options={"sea_state": ...})`` chooses
+      the episode's sea state (v0 ignored options); ``info`` holds numbers only, the
+      same keys at reset and step (the sea state as ``"Hs"`` and ``"Tp"``), so that
+      Minari's ``DataCollector`` and Gymnasium's vector envs take it. The dynamics of v0
+      as last released, the switching-energy accounting of the diode bridge included,
+      are unchanged: a test pins the returns of fixed seeds and actions.
+    - v0: initial release. Within v0 the configuration object, the observation layout,
+      ``info["sea_state"]`` as a ``SeaState`` and the diode bridge's switching-energy
+      accounting were added; the last changed the dynamics, which v0's history did not
+      say. ``gymnasium.make("wec_gym/WaveToWire-v0")`` now raises Gymnasium's
+      ``DeprecatedEnv`` naming v1.
 
     ## Example
 
     >>> import gymnasium as gym
     >>> import wec_gym  # registers the environment
-    >>> env = gym.make("wec_gym/WaveToWire-v0")
+    >>> env = gym.make("wec_gym/WaveToWire-v1")
     >>> obs, info = env.reset(seed=0)
     >>> obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
     """
@@ -254,6 +288,7 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._push: Any = None
         self.simulator: Simulator | None = None
         self.current_sea_state: SeaState | RegularSea | None = None
+        self.elapsed_steps = 0
         self._frames: deque[tuple[float, ...]] = deque(maxlen=max(1, round(60.0 / self.ctrl_dt)))
 
     # ------------------------------------------------------------------ helpers
@@ -300,14 +335,12 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Draw a sea state and a wave, warm up, and return the first observation."""
+        """Draw a sea state (or take ``options["sea_state"]``) and a wave, warm up, and
+        return the first observation."""
+        sea_state = self._episode_sea_state(options)
         super().reset(seed=seed)
         rng = self.np_random
-        sea = (
-            self.sea_state.draw(rng)
-            if isinstance(self.sea_state, SeaStateDistribution)
-            else self.sea_state
-        )
+        sea = sea_state.draw(rng) if isinstance(sea_state, SeaStateDistribution) else sea_state
         self.current_sea_state = sea
         components = sea.realise(self.n_components, rng)
         sim = self.simulator = Simulator(
@@ -330,7 +363,37 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             sim.advance(remainder, np.array([r_warm]))
         if n_warm == 0 or remainder > 0:
             self._sample(sim.last_series, float(sim.elevation(sim.time)), r_warm)
-        return self._obs.copy(), {"sea_state": sea, "time": sim.time}
+        self.elapsed_steps = 0
+        _, info = interval_outcome(
+            [0.0] * len(WORK_TERMS), sim.last_series.tolist(), r_warm, sim.time,
+            sea.Hs, sea.Tp, self.ctrl_dt, self.reward_scale,
+        )  # fmt: skip
+        return self._obs.copy(), info
+
+    def _episode_sea_state(
+        self, options: dict[str, Any] | None
+    ) -> SeaState | RegularSea | SeaStateDistribution:
+        """The sea state the next episode is drawn from: the env's, or the options'."""
+        if options is None:
+            return self.sea_state
+        if not isinstance(options, dict):
+            raise TypeError(f"options must be a dict or None; got {type(options).__name__}")
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ValueError(
+                f"options may hold the keys {list(RESET_OPTIONS)}; got unknown keys {unknown}"
+            )
+        if "sea_state" not in options:
+            return self.sea_state
+        sea = options["sea_state"]
+        if isinstance(sea, dict):
+            sea = from_dict(sea, (SeaState, RegularSea), "options['sea_state']")
+        if not isinstance(sea, (SeaState, RegularSea)):
+            raise TypeError(
+                "options['sea_state'] must be a SeaState, a RegularSea or its plain data; got "
+                f"{type(sea).__name__}"
+            )
+        return self.env_config.replace(sea_state=sea).sea_state  # checked as the env's own
 
     def step(
         self, action: NDArray[np.float32]
@@ -352,16 +415,20 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         interval = sim.run_interval(self.n_substeps, resistance)
         self._sample(interval.series, interval.eta, resistance)
         series = interval.series
+        sea = self.current_sea_state
+        assert sea is not None
         reward, info = interval_outcome(
-            interval.work.tolist(), series.tolist(), resistance, sim.time,
-            self.current_sea_state, self.ctrl_dt, self.reward_scale,
+            interval.work.tolist(), series.tolist(), resistance, sim.time, sea.Hs, sea.Tp,
+            self.ctrl_dt, self.reward_scale,
         )  # fmt: skip
         if self.render_mode is not None:
             self._frames.append(
                 (sim.time, interval.eta, series[POSITION], series[DC_VOLTAGE], resistance,
                  info["mean_load_power"])
             )  # fmt: skip
-        return self._obs.copy(), reward, False, False, info
+        self.elapsed_steps += 1
+        truncated = self.elapsed_steps >= self.env_config.episode_steps
+        return self._obs.copy(), reward, False, truncated, info
 
     def render(self) -> NDArray[np.uint8] | None:
         """An RGB frame of the last minute: elevation, heave, DC voltage, resistance, power.

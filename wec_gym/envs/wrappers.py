@@ -21,8 +21,8 @@ class SeaStateObservation(gym.ObservationWrapper[NDArray[np.float32], Any, NDArr
 
     For reference controllers that are told the sea state (the golden-section oracle),
     so that they run like any other policy, also in a vector env of subprocesses. The
-    wrapped env must put its :class:`~wec_gym.envs.SeaState` in ``info["sea_state"]``
-    at reset and every step, as :class:`~wec_gym.envs.WaveToWireEnv` does.
+    wrapped env must put the episode's ``"Hs"`` [m] and ``"Tp"`` [s] in ``info`` at
+    reset and every step, as :class:`~wec_gym.envs.WaveToWireEnv` does.
     """
 
     def __init__(self, env: gym.Env[Any, Any]) -> None:
@@ -47,10 +47,11 @@ class SeaStateObservation(gym.ObservationWrapper[NDArray[np.float32], Any, NDArr
         return self.observation(obs), reward, terminated, truncated, info
 
     def _remember(self, info: dict[str, Any]) -> None:
-        sea = info.get("sea_state")
-        if sea is None:
-            raise KeyError("SeaStateObservation needs info['sea_state'] from the wrapped env")
-        self._sea = np.array([sea.Hs, sea.Tp], dtype=np.float32)
+        if "Hs" not in info or "Tp" not in info:
+            raise KeyError(
+                "SeaStateObservation needs info['Hs'] and info['Tp'] from the wrapped env"
+            )
+        self._sea = np.array([info["Hs"], info["Tp"]], dtype=np.float32)
 
     def observation(self, observation: NDArray[np.float32]) -> NDArray[np.float32]:
         return np.concatenate([observation, self._sea])
