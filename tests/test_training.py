@@ -207,3 +207,24 @@ def test_the_best_model_is_loaded_with_its_own_normalisation(tmp_path):
     np.testing.assert_array_equal(policy.normalization.mean, best_mean)
     last = load_policy(run / "model.zip")
     np.testing.assert_array_equal(last.normalization.mean, best_mean + 1.0)
+
+
+def test_evaluations_during_training_run_on_the_validated_plant(tmp_path):
+    """Trained on a 4 ms plant, the held-out evaluations still run on the 1 ms one."""
+    from agents.policies import load_policy
+    from wec_gym.evaluation import evaluate
+
+    overrides = {"n_envs": 2, "n_steps": 64, "batch_size": 64, "n_epochs": 1}
+    run = train(
+        "ppo", run_dir=tmp_path / "run", overrides=overrides,
+        env_kwargs={**TINY_ENV, "sim_dt": 4e-3}, total_timesteps=128, eval_seeds=(900,),
+        eval_freq=10**6, checkpoint_freq=10**6, progress=False,
+    )  # fmt: skip
+    config = json.loads((run / "config.json").read_text())
+    assert config["env_config"]["sim_dt"] == 4e-3 and config["eval_sim_dt"] == 1e-3
+    curve = (run / "learning_curve.csv").read_text().splitlines()
+    logged = float(curve[-1].split(",")[1])
+    policy = load_policy(run / "model.zip")
+    validated = policy.env_config.replace(sim_dt=1e-3)
+    assert evaluate(policy, validated, (900,)).mean_load_power[0] == logged
+    assert evaluate(policy, policy.env_config, (900,)).mean_load_power[0] != logged

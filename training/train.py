@@ -52,6 +52,8 @@ __all__ = [
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 #: Algorithms and the YAML file of each.
 ALGORITHMS = ("ppo", "sac", "recurrentppo")
+#: Integration step of the validated plant [s] (EnvConfig's default): evaluations run on it.
+VALIDATED_SIM_DT: float = EnvConfig.__dataclass_fields__["sim_dt"].default
 #: How the training envs run (see :func:`train`).
 VEC_ENVS = ("batched", "dummy")
 #: Wave seeds of the evaluations during training: held out from training (whose waves
@@ -285,6 +287,7 @@ def train(
     on_evaluation: EvaluationHook | None = None,
     vec_env: str = "batched",
     torch_threads: int | None = None,
+    eval_sim_dt: float | None = VALIDATED_SIM_DT,
 ) -> Path:
     """Train a load controller and write its run directory (see the module docstring).
 
@@ -332,6 +335,10 @@ def train(
         ``torch.set_num_threads`` for the learner (process-wide); default torch's own.
         On two cores one thread is as fast for PPO and faster for SAC and recurrent PPO
         (``benchmarks/bench_training.py``), and leaves the other core to a second run.
+    eval_sim_dt : float or None
+        Integration step of the held-out evaluations [s]: by default the validated
+        1 ms plant, whatever step the training plant takes (``sim_dt`` in
+        ``env_kwargs``); ``None`` evaluates on the training plant itself.
 
     Returns
     -------
@@ -379,10 +386,12 @@ def train(
         raise ValueError(f"hyperparameter env_kwargs must be a mapping; got {task!r}")
     env_kwargs = _env_objects({**task, **(env_kwargs or {})})
     env_config = EnvConfig(**{**(spec.kwargs or {}), **env_kwargs})
+    eval_config = env_config if eval_sim_dt is None else env_config.replace(sim_dt=eval_sim_dt)
     config = {
         "algo": algo,
         "env_id": env_id,
         "env_config": env_config.to_dict(),
+        "eval_sim_dt": eval_config.sim_dt,
         "hyperparams": {
             **hp,
             "policy": policy,
@@ -445,7 +454,7 @@ def train(
             venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
         model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
     callback = _make_callback(
-        algo, run_dir, env_config, eval_seeds, eval_freq, checkpoint_freq, curve, on_evaluation
+        algo, run_dir, eval_config, eval_seeds, eval_freq, checkpoint_freq, curve, on_evaluation
     )
     remaining = budget - int(model.num_timesteps)
     try:
@@ -459,7 +468,7 @@ def train(
         raise
     final_evaluation = not curve or curve[-1]["timesteps"] < model.num_timesteps
     if final_evaluation:
-        _evaluate_and_keep(algo, model, run_dir, env_config, eval_seeds, curve, callback)
+        _evaluate_and_keep(algo, model, run_dir, eval_config, eval_seeds, curve, callback)
     save_checkpoint(model, run_dir, curve)
     if final_evaluation and on_evaluation is not None:
         on_evaluation(curve[-1], checkpoint)
