@@ -3,21 +3,28 @@
 :func:`default_controllers` returns the baselines as factories
 ``callable(env_config) -> Predictor``, so that :func:`wec_gym.benchmark.run` builds each
 one for the env config of the sea state it scores, plus any trained policies and, when
-asked, the clairvoyant preview reference (:data:`PREVIEW`, to be passed to ``run`` as its
-``ceiling``). The golden-section oracle and the constant tuned on the evaluation
-episodes are not here: ``run`` adds them itself.
+asked, the clairvoyant preview reference (named by :func:`preview_name`, to be passed to
+``run`` as its ``ceiling``). Each comes as a
+:class:`~wec_gym.benchmark.LabelledController` that declares its track (what it sees)
+and its tuning (what it was fitted to). The golden-section oracle and the constant tuned
+on the evaluation episodes are not here: ``run`` adds them itself.
+
+One name is one controller wherever it appears: the switching heuristic with fixed
+resistances is :data:`SWITCHING_FIXED`, the one tuned per sea state
+:data:`SWITCHING_TUNED`, and a preview reference with other settings than
+:data:`PREVIEW_SETTINGS` carries them in its name.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from wec_gym.benchmark import REFERENCES
-from wec_gym.envs import EnvConfig
+from wec_gym.benchmark import REFERENCES, LabelledController
+from wec_gym.envs import EnvConfig, RegularSea, SeaState, SeaStateDistribution
 from wec_gym.evaluation import Predictor
 
 from .baselines import (
@@ -36,10 +43,14 @@ __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
     "PREVIEW",
     "PREVIEW_SETTINGS",
+    "QUICK_PREVIEW",
     "QUICK_PREVIEW_SETTINGS",
+    "SWITCHING_FIXED",
+    "SWITCHING_TUNED",
     "SWITCHING_TUNING_SEEDS",
     "SwitchingFactory",
     "default_controllers",
+    "preview_name",
 ]
 
 #: Wave seeds the switching heuristic is tuned on (training seeds, never evaluated).
@@ -47,13 +58,20 @@ SWITCHING_TUNING_SEEDS = (0, 1)
 #: Longest episode of the switching tuning [s]: longer benchmark episodes are tuned on
 #: their first 300 s.
 SWITCHING_TUNING_DURATION = TUNING_DURATION
-#: ``(R_accelerating, R_decelerating)`` [ohm] of the untuned switching heuristic:
-#: ``tune_switching_agent`` on the seed study's irregular sea (PM, Hs 0.8 m, Tp 7.85 s),
-#: seeds 0-1, 300 s episodes, rounded.
-FIXED_SWITCHING_RESISTANCES = (2.3, 5.1)
+#: ``(R_accelerating, R_decelerating)`` [ohm] of the switching heuristic that is not
+#: tuned per sea state: ``tune_switching_agent`` on the seed study's irregular sea (PM,
+#: Hs 0.8 m, Tp 7.85 s), seeds 0-1, 300 s episodes, at the standard suites' control
+#: interval of 0.5 s (2.36, 5.60 ohm), rounded; at 0.25 s the same search gives
+#: (2.3, 5.1) ohm.
+FIXED_SWITCHING_RESISTANCES = (2.4, 5.6)
+#: Name of the switching heuristic with :data:`FIXED_SWITCHING_RESISTANCES`.
+SWITCHING_FIXED = "switching-fixed"
+#: Name of the switching heuristic tuned per sea state (:class:`SwitchingFactory`).
+SWITCHING_TUNED = "switching-tuned"
 
 
-#: Name of the clairvoyant preview reference among the controllers.
+#: Name of the clairvoyant preview reference with :data:`PREVIEW_SETTINGS` among the
+#: controllers; other settings give other names (:func:`preview_name`).
 PREVIEW = "preview"
 #: Look-ahead of the preview reference in the full suite: a 3 s horizon and 12 candidate
 #: resistances per interval come within 0.15 % of a 6 s horizon and of 16 candidates on
@@ -68,6 +86,46 @@ PREVIEW_SETTINGS: dict[str, Any] = {
 #: A cheaper look-ahead for the quick suite: a 2 s horizon and 8 candidates, about 2 %
 #: less load power than converged on the seed study's irregular sea.
 QUICK_PREVIEW_SETTINGS: dict[str, Any] = dict(PREVIEW_SETTINGS, horizon=2.0, candidates=8)
+
+
+def _setting_text(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, tuple):
+        return "(" + ",".join(_setting_text(v) for v in value) + ")"
+    return str(value)
+
+
+def preview_name(settings: Mapping[str, Any]) -> str:
+    """The row name of the preview reference with these settings.
+
+    :data:`PREVIEW` for :data:`PREVIEW_SETTINGS` (missing settings take
+    :class:`~agents.preview.PreviewAgent`'s defaults); otherwise ``"preview"`` followed
+    by the settings that differ, e.g. ``"preview(horizon=2,candidates=8)"`` for
+    :data:`QUICK_PREVIEW_SETTINGS`, so that two look-aheads never share a name.
+
+    Parameters
+    ----------
+    settings : mapping
+        Keyword arguments of :class:`~agents.preview.PreviewAgent` (``horizon`` [s],
+        ``candidates``, ``sweeps``, ``initial_sweeps``, ``lookahead_dt`` [s]).
+
+    Returns
+    -------
+    str
+    """
+    if not isinstance(settings, Mapping):
+        raise TypeError(
+            f"settings must be a mapping of PreviewAgent settings; got {type(settings).__name__}"
+        )
+    chosen = PreviewAgent(**settings).settings
+    standard = PreviewAgent(**PREVIEW_SETTINGS).settings
+    different = [f"{k}={_setting_text(v)}" for k, v in chosen.items() if v != standard[k]]
+    return PREVIEW if not different else f"{PREVIEW}({','.join(different)})"
+
+
+#: Name of the preview reference with :data:`QUICK_PREVIEW_SETTINGS`.
+QUICK_PREVIEW = preview_name(QUICK_PREVIEW_SETTINGS)
 
 
 class SwitchingFactory(TunedFactory[tuple[float, float], SwitchingLoadAgent]):
@@ -105,31 +163,68 @@ class SwitchingFactory(TunedFactory[tuple[float, float], SwitchingLoadAgent]):
         return SwitchingLoadAgent(*parameters, env_config)
 
 
+def _sea_text(sea: Any) -> str:
+    """What a policy was trained on, in words."""
+    if isinstance(sea, SeaStateDistribution):
+        return f"a scatter of {len(sea.sea_states)} sea states"
+    if isinstance(sea, RegularSea):
+        return f"a regular wave (H {sea.Hs:g} m, omega {sea.omega:g} rad/s)"
+    if isinstance(sea, SeaState):
+        return f"one sea state ({sea.spectrum}, Hs {sea.Hs:g} m, Tp {sea.Tp:.3g} s)"
+    return "its own env"
+
+
+def _policy_entry(policy: Any) -> LabelledController:
+    """A trained policy with its labels: fitted once on its env's seas."""
+    observes = bool(getattr(policy, "observes_sea_state", False))
+    env_config = getattr(policy, "env_config", None)
+    algo = str(getattr(policy, "algo", "trained")).upper()
+    trained_on = _sea_text(getattr(env_config, "sea_state", None))
+    ctrl_dt = getattr(env_config, "ctrl_dt", None)
+    return LabelledController(
+        policy,
+        track="told-sea-state" if observes else "blind",
+        tuning="per-scatter",
+        description=(
+            f"{algo} policy trained on {trained_on}"
+            + ("" if ctrl_dt is None else f" at ctrl_dt {ctrl_dt:g} s")
+            + ("; observes Hs and Tp" if observes else "")
+        ),
+    )
+
+
 def default_controllers(
     policies: Iterable[Any] = (),
     *,
     switching: str | tuple[float, float] = "tuned",
     table: OptimalResistanceTable | None = None,
     preview: Mapping[str, Any] | None = None,
-) -> dict[str, Predictor | Callable[[EnvConfig], Predictor]]:
-    """The benchmark's baselines and the given trained policies, by name.
+    baselines: bool = True,
+) -> dict[str, LabelledController]:
+    """The benchmark's baselines and the given trained policies, by name, with labels.
 
-    ``"constant-default"``
+    Each value is a :class:`~wec_gym.benchmark.LabelledController`: the controller (a
+    factory for the baselines), its track and its tuning.
+
+    ``"constant-default"`` (blind, no tuning)
         :class:`ConstantLoadAgent` at the geometric mean of the env's resistance range
         (the env's warm-up resistance).
-    ``"sea-state-table"``
+    ``"sea-state-table"`` (told the sea state, tuned per scatter)
         :class:`SeaStateOracleAgent` told the true Hs and Tp, looking the optimum up in
-        the sweep table (no on-line search).
-    ``"estimated-sea-state"``
+        the sweep table (fitted once on the sweep grid; no on-line search).
+    ``"estimated-sea-state"`` (blind, tuned per scatter)
         :class:`EstimatedSeaStateAgent`: Hs and Tp estimated from the observed elevation,
         then the table.
-    ``"switching"``
+    ``"switching-tuned"`` (blind, tuned per sea state) or ``"switching-fixed"`` (blind, tuned per scatter)
         :class:`SwitchingLoadAgent`, tuned per sea state on training seeds
-        (:class:`SwitchingFactory`), or with fixed resistances.
-    ``"wave-by-wave"``
+        (:class:`SwitchingFactory`), or with :data:`FIXED_SWITCHING_RESISTANCES` (tuned
+        once on the seed study's irregular sea); a pair of one's own is
+        ``"switching(R_acc,R_dec)"`` (no tuning).
+    ``"wave-by-wave"`` (told the sea state, tuned per sea state)
         :class:`~agents.wave_by_wave.WaveByWaveAgent`, ``R = R0 exp(k sin(2 theta +
-        phi))`` of the buoy's phase, its three parameters tuned per sea state on training
-        seeds (:class:`~agents.wave_by_wave.WaveByWaveFactory`); it observes the heave
+        phi))`` of the buoy's phase at the sea's peak frequency, its three parameters
+        tuned per sea state on training seeds
+        (:class:`~agents.wave_by_wave.WaveByWaveFactory`); it observes the heave
         position besides the env config's observations.
 
     Parameters
@@ -137,21 +232,25 @@ def default_controllers(
     policies : iterable of RLPolicy or path
         Trained policies (:class:`~agents.policies.RLPolicy`), or run directories to load
         with :func:`~agents.policies.load_policy`; each is named by its ``name`` (made
-        unique with a suffix).
+        unique with a suffix), blind (told the sea state if it observes it) and tuned
+        per scatter (trained once on its env's seas).
     switching : "tuned", "fixed" or (float, float)
         How the switching heuristic gets its ``(R_accelerating, R_decelerating)`` [ohm]:
         tuned per sea state (about 15 s each), :data:`FIXED_SWITCHING_RESISTANCES`, or
-        the given pair.
+        the given pair; each under its own name.
     table : OptimalResistanceTable, optional
         The sweep table of the table agents; default the shipped one.
     preview : mapping, optional
         Settings of the clairvoyant :class:`~agents.preview.PreviewAgent` (e.g.
-        :data:`PREVIEW_SETTINGS`), added as :data:`PREVIEW`: a non-causal reference, to
-        be named the ``ceiling`` of :func:`wec_gym.benchmark.run`. Default: none.
+        :data:`PREVIEW_SETTINGS`), added as :func:`preview_name` of them (clairvoyant,
+        no tuning): a non-causal reference, to be named the ``ceiling`` of
+        :func:`wec_gym.benchmark.run`. Default: none.
+    baselines : bool
+        Include the baselines; ``False`` leaves the policies and the preview only.
 
     Returns
     -------
-    dict of str to Predictor or factory
+    dict of str to LabelledController
         For :func:`wec_gym.benchmark.run`.
     """
     if table is None:
@@ -160,9 +259,15 @@ def default_controllers(
         raise TypeError(
             f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
         )
-    switching_factory: Callable[[EnvConfig], Predictor]
+    switching_name: str
+    switching_entry: LabelledController
     if isinstance(switching, str) and switching == "tuned":
-        switching_factory = SwitchingFactory()
+        switching_name = SWITCHING_TUNED
+        switching_entry = LabelledController(
+            SwitchingFactory(), "blind", "per-sea-state",
+            "low resistance while the buoy speeds up, high while it slows down; the two "
+            "resistances tuned for each sea state on training seeds",
+        )  # fmt: skip
     else:
         pair = FIXED_SWITCHING_RESISTANCES if switching == "fixed" else switching
         try:
@@ -177,6 +282,20 @@ def default_controllers(
 
         def switching_factory(cfg: EnvConfig) -> Predictor:
             return SwitchingLoadAgent(r_acc, r_dec, cfg)
+
+        law = (
+            f"low resistance ({r_acc:g} ohm) while the buoy speeds up, high ({r_dec:g} ohm) "
+            "while it slows down"
+        )
+        if switching == "fixed":
+            switching_name = SWITCHING_FIXED
+            switching_entry = LabelledController(
+                switching_factory, "blind", "per-scatter",
+                law + "; the pair tuned once on the seed study's irregular sea",
+            )  # fmt: skip
+        else:
+            switching_name = f"switching({r_acc:g},{r_dec:g})"
+            switching_entry = LabelledController(switching_factory, "blind", "none", law)
 
     def constant_default(cfg: EnvConfig) -> Predictor:
         r_min, r_max = cfg.resistance_range
@@ -195,21 +314,42 @@ def default_controllers(
     def estimated_sea_state(cfg: EnvConfig) -> Predictor:
         return EstimatedSeaStateAgent(cfg, table=table)
 
-    controllers: dict[str, Predictor | Callable[[EnvConfig], Predictor]] = {
-        "constant-default": constant_default,
-        "sea-state-table": sea_state_table,
-        "estimated-sea-state": estimated_sea_state,
-        "switching": switching_factory,
-        "wave-by-wave": wave_by_wave,
-    }
+    controllers: dict[str, LabelledController] = {}
+    if baselines:
+        controllers = {
+            "constant-default": LabelledController(
+                constant_default, "blind", "none",
+                "holds the geometric mean of the resistance range (the warm-up resistance)",
+            ),
+            "sea-state-table": LabelledController(
+                sea_state_table, "told-sea-state", "per-scatter",
+                "told Hs and Tp, holds the sweep table's optimal constant resistance for them",
+            ),
+            "estimated-sea-state": LabelledController(
+                estimated_sea_state, "blind", "per-scatter",
+                "estimates Hs and Tp from the observed elevation, then holds the sweep "
+                "table's optimal constant resistance for them",
+            ),
+            switching_name: switching_entry,
+            "wave-by-wave": LabelledController(
+                wave_by_wave, "told-sea-state", "per-sea-state",
+                "R = R0 exp(k sin(2 theta + phi)) of the buoy's phase at the sea's peak "
+                "frequency (told Tp); R0, k and phi tuned for each sea state on training seeds",
+            ),
+        }  # fmt: skip
     if preview is not None:
         if not isinstance(preview, Mapping):
             raise TypeError(
                 f"preview must be a mapping of PreviewAgent settings or None; got "
                 f"{type(preview).__name__}"
             )
-        PreviewAgent(**preview)  # checks the settings now
-        controllers[PREVIEW] = functools.partial(PreviewAgent, **preview)
+        name = preview_name(preview)  # checks the settings now
+        settings = ", ".join(f"{k} {_setting_text(v)}" for k, v in preview.items())
+        controllers[name] = LabelledController(
+            functools.partial(PreviewAgent, **preview), "clairvoyant", "none",
+            "knows the future wave and the plant's state; applies the first resistance of "
+            f"the best plan found by looking ahead on copies of the plant ({settings})",
+        )  # fmt: skip
     if isinstance(policies, (str, Path)):
         policies = [policies]
     for i, policy in enumerate(policies):
@@ -226,5 +366,5 @@ def default_controllers(
         name, k = base, 2
         while name in controllers or name in REFERENCES:
             name, k = f"{base}-{k}", k + 1
-        controllers[name] = policy
+        controllers[name] = _policy_entry(policy)
     return controllers

@@ -86,7 +86,7 @@ def test_standard_suites_are_complete_and_held_out():
 # ---------------------------------------------------------------------------- rows
 def test_every_controller_has_a_row_and_the_oracle_ratio_is_exactly_one(result):
     names = [*REFERENCES, "constant-default", "sea-state-table", "estimated-sea-state"]
-    names += ["switching", "wave-by-wave", "recorder"]
+    names += ["switching-fixed", "wave-by-wave", "recorder"]
     assert result.controller_names == names
     assert len(result.rows) == len(TINY.sea_states) * len(names)
     for sea in result.sea_state_names:
@@ -99,6 +99,7 @@ def test_every_controller_has_a_row_and_the_oracle_ratio_is_exactly_one(result):
         for name in names:
             row = result.row(sea, name)
             assert row.evaluation.seeds == TINY.seeds
+            assert row.ctrl_dt == TINY.ctrl_dt  # every row acts at the suite's interval
             expected = row.evaluation.mean_load_power / oracle.evaluation.mean_load_power
             np.testing.assert_allclose(row.ratio, expected, rtol=1e-12)
             summary = row.summary()
@@ -121,7 +122,8 @@ def test_references_are_cached_per_suite_and_sea_state(result):
 def test_same_seeds_give_every_controller_the_same_waves():
     """A controller on its own env config (other history and layout) meets the same waves."""
     plain = EtaRecorder(action=-0.5)
-    own = EtaRecorder(EnvConfig(observations=("velocity", "eta"), history=2), action=0.5)
+    own_env = EnvConfig(observations=("velocity", "eta"), history=2, ctrl_dt=TINY.ctrl_dt)
+    own = EtaRecorder(own_env, action=0.5)
     out = benchmark.run({"plain": plain, "own": own}, TINY, progress=False, trace=False)
     assert len(plain.episodes) == len(own.episodes) == len(TINY.sea_states) * len(TINY.seeds)
     for a, b in zip(plain.episodes, own.episodes, strict=True):
@@ -172,14 +174,30 @@ def test_report_files_are_written_and_readable(result, tmp_path):
     assert data["suite"]["name"] == "tiny"
     assert len(data["rows"]) == len(result.rows)
     assert data["mean_ratio"][ORACLE] == 1.0
+    # the control interval and both labels of every row
+    assert data["ctrl_dt"] == data["suite"]["ctrl_dt"] == TINY.ctrl_dt
+    assert {r["ctrl_dt"] for r in data["rows"]} == {TINY.ctrl_dt}
+    for r in data["rows"]:
+        assert r["track"] == data["controllers"][r["controller"]]["track"]
+        assert r["tuning"] == data["controllers"][r["controller"]]["tuning"]
     with files["csv"].open() as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == len(result.rows)
     assert {float(r["ratio_to_oracle"]) for r in rows if r["controller"] == ORACLE} == {1.0}
+    assert {float(r["ctrl_dt_s"]) for r in rows} == {TINY.ctrl_dt}
+    assert {(r["controller"], r["track"], r["tuning"]) for r in rows} == {
+        (n, result.track(n), result.tuning(n)) for n in result.controller_names
+    }
     text = files["markdown"].read_text()
     for sea in result.sea_state_names:
         assert f"### {sea}" in text
     assert "## Summary" in text and "ratio_to_oracle.png" in text
+    assert f"ctrl_dt = {TINY.ctrl_dt:g} s" in text and "## Controllers" in text
+    # the rows of each table are grouped by track: blind first, clairvoyant last
+    table = text.split("### seed-irregular", 1)[1].split("###", 1)[0]
+    tracks = [line.split(" | ")[1] for line in table.splitlines() if line.startswith("| ")][1:]
+    assert tracks == sorted(tracks, key=["blind", "told-sea-state", "clairvoyant"].index)
+    assert len(set(tracks)) == 3
     for name in ("ratio_figure", "time_series_figure"):
         assert files[name].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     traces = data["traces"]
@@ -231,8 +249,8 @@ def test_importing_the_benchmark_and_agents_imports_no_torch():
 
 
 # ---------------------------------------------------------------------------- policies
-#: The env of the tiny trained policies.
-POLICY_ENV = EnvConfig(warmup=10.0, episode_duration=30.0, history=2)
+#: The env of the tiny trained policies, at the suites' control interval.
+POLICY_ENV = EnvConfig(warmup=10.0, episode_duration=30.0, history=2, ctrl_dt=TINY.ctrl_dt)
 
 
 def _write_run(run_dir, model, algo, vec_normalize=None):
@@ -242,7 +260,7 @@ def _write_run(run_dir, model, algo, vec_normalize=None):
         vec_normalize.save(str(run_dir / "vecnormalize.pkl"))
     config = {
         "algo": algo,
-        "env_id": "wec_gym/WaveToWire-v0",
+        "env_id": "wec_gym/WaveToWire-v1",
         "env_config": POLICY_ENV.to_dict(),
         "hyperparams": {"n_steps": 64},
         "seed": 0,
@@ -294,11 +312,16 @@ def test_load_policy_round_trips_a_ppo_with_its_normalisation(tmp_path):
 
     # scored on its own env config (history 2), with its learning curve in the report
     controllers = default_controllers([policy], switching="fixed")
-    assert controllers["ppo-run"] is policy
+    assert controllers["ppo-run"].controller is policy
+    assert (controllers["ppo-run"].track, controllers["ppo-run"].tuning) == (
+        "blind",
+        "per-scatter",
+    )
     one_sea = BenchmarkSuite("one", TINY.sea_states[:1], TINY.seeds, 30.0, warmup=10.0,
                              oracle_seeds=(0, 1), tolerance=0.05)  # fmt: skip
-    out = benchmark.run({"ppo-run": policy}, one_sea, progress=False)
+    out = benchmark.run({"ppo-run": controllers["ppo-run"]}, one_sea, progress=False)
     assert out.controllers["ppo-run"]["own_env_config"]
+    assert out.row("seed-irregular", "ppo-run").ctrl_dt == POLICY_ENV.ctrl_dt
     assert isinstance(out, BenchmarkResult) and out.best_controller() == "ppo-run"
     files = write_report(out, tmp_path / "report")
     assert "../ppo-run/learning_curve.png" in files["markdown"].read_text()

@@ -54,8 +54,10 @@ def test_gap_closed_runs_from_the_oracle_to_the_ceiling(result) -> None:
         assert result.gap_closed(sea, "low-constant") == pytest.approx(
             (low - 1.0) / (ceiling - 1.0), rel=1e-12
         )
-    # a non-causal reference is never the best controller
+    # a non-causal reference is never the best controller; it acts at the suite's interval
     assert result.best_controller() == "low-constant"
+    assert result.track("preview") == "clairvoyant"
+    assert {row.ctrl_dt for row in result.rows} == {SUITE.ctrl_dt}
     assert {t.controller for t in result.traces} == {"low-constant", "preview", ORACLE}
 
 
@@ -130,7 +132,8 @@ def test_the_suite_adds_the_preview_only_when_asked() -> None:
 
     assert PREVIEW not in default_controllers(switching="fixed")
     controllers = default_controllers(switching="fixed", preview=PREVIEW_SETTINGS)
-    agent = controllers[PREVIEW](SUITE.env_config_for(SUITE.sea_states[0]))
+    assert (controllers[PREVIEW].track, controllers[PREVIEW].tuning) == ("clairvoyant", "none")
+    agent = controllers[PREVIEW].controller(SUITE.env_config_for(SUITE.sea_states[0]))
     assert isinstance(agent, PreviewAgent)
     assert agent.settings["horizon"] == PREVIEW_SETTINGS["horizon"]
     with pytest.raises(TypeError, match="preview must be a mapping"):

@@ -55,8 +55,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     parser.add_argument(
         "--switching", choices=("tuned", "fixed"), default=None,
-        help="tune the switching heuristic per sea state, or use fixed resistances "
-        "(default: fixed for --quick, tuned for --full)",
+        help="tune the switching heuristic per sea state (row switching-tuned), or use "
+        "fixed resistances (switching-fixed) (default: fixed for --quick, tuned for --full)",
     )  # fmt: skip
     parser.add_argument(
         "--no-ceiling", action="store_true",
@@ -92,10 +92,10 @@ def run(args: argparse.Namespace) -> int:
     """Run ``wec-gym benchmark``; returns the exit status."""
     from agents.policies import load_policy
     from agents.suite import (
-        PREVIEW,
         PREVIEW_SETTINGS,
         QUICK_PREVIEW_SETTINGS,
         default_controllers,
+        preview_name,
     )
     from wec_gym.benchmark import run as run_suite
     from wec_gym.benchmark import write_report
@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     controllers = default_controllers(policies, switching=switching, preview=preview)
     result = run_suite(
         controllers, "full" if full else "quick", progress=not args.no_progress,
-        ceiling=None if preview is None else PREVIEW,
+        ceiling=None if preview is None else preview_name(preview),
     )  # fmt: skip
     print(result.table())
     if output is not None:

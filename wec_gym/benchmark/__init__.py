@@ -1,11 +1,14 @@
 """The benchmark: every controller against the golden-section optimum, on fixed seas and seeds.
 
-A :class:`BenchmarkSuite` fixes the sea states, the held-out evaluation seeds and the
-episode settings; :data:`SUITES` holds the two standard ones (``"quick"`` and
-``"full"``). :func:`run_benchmark` scores controllers (anything with stable-baselines3's
-``predict``, or a factory that builds one for an env config) on every sea state of a
-suite with :func:`wec_gym.evaluation.evaluate`, so that every controller meets the same
-wave realisations (common random numbers), and adds two reference rows per sea state:
+A :class:`BenchmarkSuite` fixes the sea states, the held-out evaluation seeds, the
+episode settings and the control interval (:attr:`BenchmarkSuite.ctrl_dt`,
+:data:`CONTROL_INTERVAL` = 0.5 s for the standard suites); :data:`SUITES` holds the two
+standard ones (``"quick"`` and ``"full"``). :func:`run_benchmark` scores controllers
+(anything with stable-baselines3's ``predict``, or a factory that builds one for an env
+config) on every sea state of a suite with :func:`wec_gym.evaluation.evaluate`, so that
+every controller meets the same wave realisations (common random numbers) and acts at
+the same interval (a controller made for another is refused), and adds two reference
+rows per sea state:
 
 ``"oracle"``
     The seed study's method: the best constant resistance found by golden-section search
@@ -19,6 +22,12 @@ wave realisations (common random numbers), and adds two reference rows per sea s
     waves, so its margin over the oracle shows how much of a "win" over the oracle a
     constant load could already explain.
 
+Every row carries its *track*, what the controller sees (:data:`TRACKS`: ``"blind"``,
+``"told-sea-state"``, ``"clairvoyant"``), and its *tuning*, what it was fitted to
+(:data:`TUNINGS`: ``"per-sea-state"``, ``"per-scatter"``, ``"none"``); a controller
+declares them by being passed as a :class:`LabelledController`, or the runner infers
+them (:func:`inferred_labels`).
+
 A controller of the run may be named its *ceiling* (``run_benchmark(..., ceiling=name)``): a
 non-causal reference such as the clairvoyant preview of :mod:`agents.preview`. Every
 row then also reads as the share of the gap between the oracle and the ceiling that it
@@ -27,7 +36,7 @@ frequency-domain yardstick of the buoy: the mechanical power of the best passive
 damper and of complex-conjugate control (:func:`wec_gym.physics.regular_wave_bounds`).
 
 :func:`write_report` writes the result as Markdown (tables and a summary written from
-the numbers), JSON, CSV and PNG figures. This module imports neither torch nor
+the numbers, grouped by track), JSON, CSV and PNG figures. This module imports neither torch nor
 stable-baselines3 (the vector envs of the latter only when ``n_envs > 1``) nor the
 controllers of :mod:`agents`, which sit above it.
 
@@ -50,9 +59,24 @@ from .references import (
     yardstick,
 )
 from .report import write_report
-from .results import BenchmarkResult, BenchmarkRow, Trace
-from .runner import TRACE_START, TRACE_WINDOW, run_benchmark
+from .results import (
+    TRACKS,
+    TUNINGS,
+    BenchmarkResult,
+    BenchmarkRow,
+    Trace,
+)
+from .runner import (
+    REFERENCE_LABELS,
+    TRACE_START,
+    TRACE_WINDOW,
+    ControllerEntry,
+    LabelledController,
+    inferred_labels,
+    run_benchmark,
+)
 from .suites import (
+    CONTROL_INTERVAL,
     FULL,
     QUICK,
     SUITES,
@@ -66,23 +90,30 @@ from .suites import (
 run = run_benchmark
 
 __all__ = [
+    "CONTROL_INTERVAL",
     "FULL",
     "ORACLE",
     "QUICK",
     "REFERENCES",
+    "REFERENCE_LABELS",
     "SUITES",
     "TRACE_START",
     "TRACE_WINDOW",
+    "TRACKS",
     "TRAINING_SEEDS",
     "TUNED_CONSTANT",
+    "TUNINGS",
     "BenchmarkResult",
     "BenchmarkRow",
     "BenchmarkSeaState",
     "BenchmarkSuite",
     "BestConstantResistance",
+    "ControllerEntry",
+    "LabelledController",
     "ReferenceLoads",
     "Trace",
     "best_constant_resistance",
+    "inferred_labels",
     "reference_loads",
     "resolve_suite",
     "run",

@@ -2,7 +2,9 @@
 
 :func:`write_report` writes a :class:`~wec_gym.benchmark.BenchmarkResult` as
 ``benchmark.md``, ``benchmark.json``, ``benchmark.csv`` and the PNG figures of
-:mod:`wec_gym.plotting`.
+:mod:`wec_gym.plotting`. The Markdown states the suite's control interval, lists the
+controllers by track with their tuning, and groups the rows of every table and of the
+summary by track.
 """
 
 from __future__ import annotations
@@ -20,16 +22,87 @@ from .suites import BenchmarkSeaState
 
 __all__ = ["write_report"]
 
+#: Each track's heading, what it means and the phrase "best ... controller", for the report.
+_TRACK_TEXT = {
+    "blind": (
+        "Blind",
+        "sees only its own measurements (the env's observations) while it runs",
+        "best blind controller",
+    ),
+    "told-sea-state": (
+        "Told the sea state",
+        "is also given the sea state (Hs, Tp, spectrum): in its observation, or in the env "
+        "config it is built for",
+        "best controller told the sea state",
+    ),
+    "clairvoyant": (
+        "Clairvoyant",
+        "knows what no device can: the future waves, or the evaluation episodes themselves",
+        "best clairvoyant controller (not the ceiling)",
+    ),
+}
+#: What each tuning label means, for the report.
+_TUNING_TEXT = {
+    "per-sea-state": "fitted anew for each sea state of the suite",
+    "per-scatter": (
+        "fitted once on a fixed set of training sea states (one or more), then run "
+        "unchanged on every sea state"
+    ),
+    "none": "nothing fitted to waves",
+}
+
 
 def _percent(x: float) -> str:
     return f"{100.0 * x:+.2f} %"
 
 
-def _summary_lines(result: BenchmarkResult) -> list[str]:
-    """The report's summary, written from the numbers."""
-    lines: list[str] = []
+def _controller_text(result: BenchmarkResult, sea: str, name: str) -> tuple[bool, str]:
+    """Whether a row is above the oracle, and its summary phrase."""
     n = len(result.suite.seeds)
-    names = [c for c in result.controller_names if c not in REFERENCES and c != result.ceiling]
+    row = result.row(sea, name)
+    s = row.summary()
+    above = int(np.sum(row.ratio > 1.0))
+    margin = s["ratio_to_oracle"] - 1.0
+    # a gain smaller than two standard errors of the seed mean is not a clear win
+    clear = margin > 2.0 * s["ratio_std"] / math.sqrt(n) if n > 1 else margin > 0.0
+    gap = result.gap_closed(sea, name)
+    text = (
+        f"{name} {_percent(margin)} (std {100 * s['ratio_std']:.2f} % over {n} seeds, "
+        f"above the oracle on {above} of {n}"
+        + ("" if math.isnan(gap) else f"; {100 * gap:.0f} % of the gap to the ceiling")
+        + ")"
+    )
+    if margin > 0.0 and not clear:
+        text += ", within the seed spread"
+    return margin > 0.0, text
+
+
+def _summary_lines(result: BenchmarkResult) -> list[str]:
+    """The report's summary, written from the numbers, grouped by track."""
+    lines: list[str] = []
+    n_seas = len(result.sea_state_names)
+    groups = {
+        track: [c for c in names if c not in REFERENCES and c != result.ceiling]
+        for track, names in result.controllers_by_track().items()
+    }
+    groups = {track: names for track, names in groups.items() if names}
+    for track in groups:
+        best = result.best_controller(track)
+        if best is None:
+            continue
+        ratio = result.mean_ratio(best)
+        beaten = sum(
+            result.row(sea, best).summary()["ratio_to_oracle"] > 1.0
+            for sea in result.sea_state_names
+        )
+        lines.append(
+            f"- The {_TRACK_TEXT[track][2]} by the mean ratio to the "
+            f"oracle over the {n_seas} sea states: **{best}** ({result.tuning(best)} "
+            f"tuning), {ratio:.4f} ({_percent(ratio - 1.0)}); above the oracle on {beaten} of "
+            f"{n_seas} sea states."
+        )
+    if lines:
+        lines.append("")
     for sea in result.suite.sea_states:
         tuned = result.row(sea.name, TUNED_CONSTANT).summary()
         parts = [
@@ -38,51 +111,67 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
             f"{100 * tuned['ratio_std']:.2f} %)"
             + (", below it only by the search's tolerance" if tuned["ratio_to_oracle"] < 1 else "")
         ]
-        winners, losers = [], []
-        for name in names:
-            row = result.row(sea.name, name)
-            s = row.summary()
-            above = int(np.sum(row.ratio > 1.0))
-            margin = s["ratio_to_oracle"] - 1.0
-            # a gain smaller than two standard errors of the seed mean is not a clear win
-            clear = margin > 2.0 * s["ratio_std"] / math.sqrt(n) if n > 1 else margin > 0.0
-            gap = result.gap_closed(sea.name, name)
-            text = (
-                f"{name} {_percent(margin)} (std {100 * s['ratio_std']:.2f} % over {n} seeds, "
-                f"above the oracle on {above} of {n}"
-                + ("" if math.isnan(gap) else f"; {100 * gap:.0f} % of the gap to the ceiling")
-                + ")"
+        for track, names in groups.items():
+            winners: list[str] = []
+            losers: list[str] = []
+            for name in names:
+                above, text = _controller_text(result, sea.name, name)
+                (winners if above else losers).append(text)
+            part = f"; {_TRACK_TEXT[track][0].lower()}: "
+            part += (
+                ("beat the oracle: " + "; ".join(winners)) if winners else "none beat the oracle"
             )
-            if margin > 0.0:
-                winners.append(text + ("" if clear else ", within the seed spread"))
-            else:
-                losers.append(text)
-        if winners:
-            parts.append("; beat the oracle: " + "; ".join(winners))
-        else:
-            parts.append("; no controller beat the oracle")
-        if losers:
-            parts.append("; below it: " + "; ".join(losers))
+            if losers:
+                part += "; below it: " + "; ".join(losers)
+            parts.append(part)
         if result.ceiling is not None:
             top = result.row(sea.name, result.ceiling).summary()
             parts.append(
                 f"; the ceiling, {result.ceiling}, reaches {_percent(top['ratio_to_oracle'] - 1)}"
             )
         lines.append("".join(parts) + ".")
-    best = result.best_controller()
-    if best is not None:
-        ratio = result.mean_ratio(best)
-        beaten = sum(
-            result.row(sea, best).summary()["ratio_to_oracle"] > 1.0
-            for sea in result.sea_state_names
-        )
-        lines.insert(
-            0,
-            f"Best controller by the mean ratio to the oracle over the "
-            f"{len(result.sea_state_names)} sea states: **{best}**, {ratio:.4f} "
-            f"({_percent(ratio - 1.0)}); it is above the oracle on {beaten} of "
-            f"{len(result.sea_state_names)} sea states.\n",
-        )
+    return lines
+
+
+def _controllers_lines(result: BenchmarkResult) -> list[str]:
+    """The controllers by track, with their tuning and what they are."""
+    lines = [
+        "## Controllers",
+        "",
+        f"Every row acts at the suite's control interval, **ctrl_dt = {result.ctrl_dt:g} s** "
+        f"(one decision every {result.ctrl_dt:g} s of simulated time): the baselines, the "
+        "trained policies, the references and the ceiling alike; a controller made for "
+        "another interval is refused. The rows are grouped by **track**, what the "
+        "controller sees; **tuning** says what its parameters were fitted to: "
+        + "; ".join(f"*{k}*: {v}" for k, v in _TUNING_TEXT.items())
+        + ". A controller tuned per sea state was fitted knowing the sea state, whatever "
+        "its track: its track says only what it sees while it runs.",
+        "",
+    ]
+    inferred = False
+    for track, names in result.controllers_by_track().items():
+        heading, meaning, _ = _TRACK_TEXT[track]
+        lines += [
+            f"### {heading} (`{track}`)",
+            "",
+            f"Each controller here {meaning}.",
+            "",
+            "| controller | tuning | what it is |",
+            "|---|---|---|",
+        ]
+        for name in names:
+            info = result.controllers[name]
+            mark = "" if info.get("labels_declared", True) else " *"
+            inferred = inferred or bool(mark)
+            what = info.get("description") or f"{info.get('kind')} `{info.get('type')}`"
+            lines.append(f"| {name}{mark} | {result.tuning(name)} | {what} |")
+        lines.append("")
+    if inferred:
+        lines += [
+            "\\* Labels inferred by the benchmark from what it gives the controller (a "
+            "factory is given the sea state in its env config), not declared by it.",
+            "",
+        ]
     return lines
 
 
@@ -117,7 +206,7 @@ def _yardstick_lines(result: BenchmarkResult, sea: BenchmarkSeaState) -> list[st
         "| controller | P_mech [kW] | / passive damper bound [-] | / complex-conjugate bound [-] |",
         "|---|---|---|---|",
     ]
-    for name in result.controller_names:
+    for name in result.grouped_controller_names():
         p = result.row(sea.name, name).summary()["mean_mechanical_power_kw"] * 1e3
         lines.append(
             f"| {name} | {p / 1e3:.3f} | {p / bounds.passive_damper:.3f} | "
@@ -128,11 +217,12 @@ def _yardstick_lines(result: BenchmarkResult, sea: BenchmarkSeaState) -> list[st
 
 def _markdown_table(result: BenchmarkResult, sea: str) -> list[str]:
     columns = result.columns()
-    headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
+    headers = ["controller", "track", "tuning"] + [f"{h} [{u}]" for _, h, u, _ in columns]
     lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
-    for name in result.controller_names:
+    for name in result.grouped_controller_names():
         s = result.figures(sea, name)
-        cells = [name] + [fmt.format(s[key]) for key, _, _, fmt in columns]
+        cells = [name, result.track(name), result.tuning(name)]
+        cells += [fmt.format(s[key]) for key, _, _, fmt in columns]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
@@ -143,8 +233,9 @@ def write_report(
     """Write the benchmark report: Markdown, JSON, CSV and PNG figures.
 
     Files (in ``output_dir``, made if missing): ``benchmark.md`` (how the references are
-    made, the summary, one table per sea state, the figures and links to the learning
-    curves of trained policies), ``benchmark.json`` (:meth:`BenchmarkResult.to_json`),
+    made, the control interval, the controllers by track with their tuning, the summary,
+    one table per sea state with its rows grouped by track, the figures and links to the
+    learning curves of trained policies), ``benchmark.json`` (:meth:`BenchmarkResult.to_json`),
     ``benchmark.csv`` (:meth:`BenchmarkResult.to_csv`), ``ratio_to_oracle.png`` (bars
     of the ratio per sea state and controller) and, when the result holds traces,
     ``time_series.png`` (resistance, velocity and load power of the best trained policy
@@ -200,7 +291,8 @@ def _markdown(
         "",
         f"Evaluation seeds {seeds} (one episode each per sea state and controller: every "
         f"controller meets the same waves); {suite.episode_duration:g} s episodes after "
-        f"{suite.warmup:g} s of warm-up; wec-gym {result.package_version}; run time "
+        f"{suite.warmup:g} s of warm-up; every controller acts every {result.ctrl_dt:g} s "
+        f"(the suite's control interval); wec-gym {result.package_version}; run time "
         f"{result.wall_time:.1f} s.",
         "",
         "References: **oracle** is the golden-section optimum of a constant resistance "
@@ -215,6 +307,7 @@ def _markdown(
         "start of the episode.",
         "",
         *(_ceiling_lines(result) if result.ceiling is not None else []),
+        *_controllers_lines(result),
         "## Summary",
         "",
         *_summary_lines(result),
@@ -222,6 +315,7 @@ def _markdown(
         *(["## Reading", "", reading.strip(), ""] if reading else []),
         "## Results per sea state",
         "",
+        "Rows grouped by track (see Controllers). "
         "P_load: mean load power and its standard deviation over the seeds; ratio: to the "
         "oracle, per seed then mean (std over the seeds); P_mech: mean PTO power; "
         "efficiency: load energy / PTO work; peak/mean: largest control-interval load power "

@@ -1,9 +1,21 @@
 """The benchmark's results: rows per sea state and controller, traces, the whole result.
 
-:class:`BenchmarkRow` holds one controller's per-seed figures on one sea state and its
-ratio to the oracle, :class:`Trace` a recorded window of one episode, and
-:class:`BenchmarkResult` all of them with the lookups (ratio, best controller, gap
-closed) and the plain outputs: a text table, JSON and CSV.
+:class:`BenchmarkRow` holds one controller's per-seed figures on one sea state, its
+ratio to the oracle and its two labels, :class:`Trace` a recorded window of one
+episode, and :class:`BenchmarkResult` all of them with the lookups (ratio, best
+controller, gap closed) and the plain outputs: a text table, JSON and CSV.
+
+Every row carries two labels, so that rows are compared on equal footing:
+
+*track* (:data:`TRACKS`), what the controller sees while it runs
+    ``"blind"``: its own measurements only (the env's observations);
+    ``"told-sea-state"``: also the sea state (Hs, Tp, spectrum), in its observation or in
+    the env config it is built for; ``"clairvoyant"``: what no device can know, the
+    future waves (the ceiling) or the evaluation episodes themselves.
+*tuning* (:data:`TUNINGS`), what its parameters were fitted to before it runs
+    ``"per-sea-state"``: fitted anew for each sea state of the suite;
+    ``"per-scatter"``: fitted once on a fixed set of training sea states (one or more)
+    and run unchanged on every sea state; ``"none"``: nothing fitted to waves.
 """
 
 from __future__ import annotations
@@ -13,7 +25,7 @@ import dataclasses
 import io
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +36,36 @@ from ..evaluation import EvaluationResult
 from .references import REFERENCES, ReferenceLoads, yardstick
 from .suites import BenchmarkSuite
 
-__all__ = ["BenchmarkResult", "BenchmarkRow", "Trace"]
+__all__ = [
+    "TRACKS",
+    "TUNINGS",
+    "BenchmarkResult",
+    "BenchmarkRow",
+    "Trace",
+    "require_label",
+]
+
+#: What a controller sees while it runs, from least to most (see the module docstring).
+TRACKS = ("blind", "told-sea-state", "clairvoyant")
+#: What a controller's parameters were fitted to before it runs (see the module docstring).
+TUNINGS = ("per-sea-state", "per-scatter", "none")
+
+
+def require_label(name: str, value: Any, allowed: tuple[str, ...]) -> str:
+    """``value`` if it is one of ``allowed``, else a ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (e.g. ``"track"``).
+    value : Any
+        The label to check.
+    allowed : tuple of str
+        :data:`TRACKS` or :data:`TUNINGS`.
+    """
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(f"{name} must be one of {list(allowed)}; got {value!r}")
+    return value
 
 
 def _json_ready(value: Any) -> Any:
@@ -76,6 +117,12 @@ class BenchmarkRow:
         Wall-clock time of building and evaluating the controller [s].
     resistance : float or None
         The held resistance of a reference row [ohm]; ``None`` for controllers.
+    track : str
+        What the controller sees, one of :data:`TRACKS` (keyword only).
+    tuning : str
+        What its parameters were fitted to, one of :data:`TUNINGS` (keyword only).
+    ctrl_dt : float
+        Control interval it acted at, the suite's (keyword only) [s].
     """
 
     sea_state: str
@@ -84,6 +131,17 @@ class BenchmarkRow:
     ratio: NDArray[np.float64]
     wall_time: float
     resistance: float | None = None
+    track: str = field(kw_only=True)
+    tuning: str = field(kw_only=True)
+    ctrl_dt: float = field(kw_only=True)
+
+    def __post_init__(self) -> None:
+        require_label("track", self.track, TRACKS)
+        require_label("tuning", self.tuning, TUNINGS)
+        ctrl_dt = float(self.ctrl_dt)
+        if not (math.isfinite(ctrl_dt) and ctrl_dt > 0.0):
+            raise ValueError(f"ctrl_dt must be a control interval > 0 s; got {self.ctrl_dt!r}")
+        object.__setattr__(self, "ctrl_dt", ctrl_dt)
 
     def summary(self) -> dict[str, float]:
         """Means over the seeds (and spreads), in the units of the column keys."""
@@ -102,10 +160,13 @@ class BenchmarkRow:
         }
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data: names, summary, per-seed figures and ratios."""
+        """Plain data: names, labels, summary, per-seed figures and ratios."""
         return {
             "sea_state": self.sea_state,
             "controller": self.controller,
+            "track": self.track,
+            "tuning": self.tuning,
+            "ctrl_dt": self.ctrl_dt,
             "resistance": self.resistance,
             "wall_time": self.wall_time,
             "summary": self.summary(),
@@ -173,7 +234,10 @@ class BenchmarkResult:
     controllers : dict of str to dict
         Per controller: ``kind`` (``"reference"``, ``"predictor"`` or ``"factory"``),
         ``type`` (class name), ``run_dir`` (a trained policy's run directory, or
-        ``None``) and ``own_env_config`` (whether it ran on its own env config).
+        ``None``), ``own_env_config`` (whether it ran on its own env config), ``track``
+        (:data:`TRACKS`), ``tuning`` (:data:`TUNINGS`), ``labels_declared`` (whether the
+        controller declared its labels, or the runner inferred them) and
+        ``description`` (one line, possibly empty).
     traces : tuple of Trace
         Recorded windows for the report (the best trained policy, the best controller,
         the ceiling and the oracle).
@@ -206,6 +270,34 @@ class BenchmarkResult:
         """The suite's sea states, in order."""
         return [sea.name for sea in self.suite.sea_states]
 
+    @property
+    def ctrl_dt(self) -> float:
+        """The suite's control interval, at which every row acted [s]."""
+        return self.suite.ctrl_dt
+
+    def track(self, controller: str) -> str:
+        """What a controller sees, one of :data:`TRACKS`."""
+        return str(self._meta(controller)["track"])
+
+    def tuning(self, controller: str) -> str:
+        """What a controller's parameters were fitted to, one of :data:`TUNINGS`."""
+        return str(self._meta(controller)["tuning"])
+
+    def _meta(self, controller: str) -> dict[str, Any]:
+        if controller not in self.controllers:
+            raise KeyError(f"no controller {controller!r}; the run has {self.controller_names}")
+        return self.controllers[controller]
+
+    def controllers_by_track(self) -> dict[str, list[str]]:
+        """The controllers grouped by track, in the order of :data:`TRACKS` (tracks with
+        no controller left out), each group in the order of the run."""
+        groups = {t: [n for n in self.controller_names if self.track(n) == t] for t in TRACKS}
+        return {t: names for t, names in groups.items() if names}
+
+    def grouped_controller_names(self) -> list[str]:
+        """:attr:`controller_names` ordered by track, then by the order of the run."""
+        return [n for names in self.controllers_by_track().values() for n in names]
+
     def row(self, sea_state: str, controller: str) -> BenchmarkRow:
         """The row of one sea state and controller."""
         for row in self.rows:
@@ -224,10 +316,25 @@ class BenchmarkResult:
             )
         )
 
-    def best_controller(self) -> str | None:
+    def best_controller(self, track: str | None = None) -> str | None:
         """The controller, neither a reference nor the ceiling, with the highest
-        :meth:`mean_ratio` (``None`` if none)."""
-        names = [n for n in self.controller_names if n not in REFERENCES and n != self.ceiling]
+        :meth:`mean_ratio` (``None`` if none).
+
+        Parameters
+        ----------
+        track : str, optional
+            Only the controllers of this track (:data:`TRACKS`); default every
+            controller that is not clairvoyant.
+        """
+        if track is not None:
+            require_label("track", track, TRACKS)
+        names = [
+            n
+            for n in self.controller_names
+            if n not in REFERENCES
+            and n != self.ceiling
+            and (self.track(n) == track if track is not None else self.track(n) != "clairvoyant")
+        ]
         if not names:
             return None
         return max(names, key=self.mean_ratio)
@@ -263,12 +370,13 @@ class BenchmarkResult:
 
     # ------------------------------------------------------------------ output
     def table(self) -> str:
-        """The rows as fixed-width text, one block per sea state."""
+        """The rows as fixed-width text, one block per sea state, grouped by track."""
         columns = self.columns()
-        headers = ["controller"] + [f"{h} [{u}]" for _, h, u, _ in columns]
+        headers = ["controller", "track", "tuning"] + [f"{h} [{u}]" for _, h, u, _ in columns]
         lines = [
             f"Benchmark suite {self.suite.name!r}: seeds {list(self.suite.seeds)}, "
-            f"{self.suite.episode_duration:g} s episodes after {self.suite.warmup:g} s warm-up"
+            f"{self.suite.episode_duration:g} s episodes after {self.suite.warmup:g} s warm-up, "
+            f"every controller acting every {self.ctrl_dt:g} s"
         ]
         for sea in self.suite.sea_states:
             ref = self.references[sea.name]
@@ -279,14 +387,14 @@ class BenchmarkResult:
                 f"{ref.tuned_resistance:.4g} ohm"
             )
             cells = [
-                [name]
+                [name, self.track(name), self.tuning(name)]
                 + [fmt.format(self.figures(sea.name, name)[key]) for key, _, _, fmt in columns]
-                for name in self.controller_names
+                for name in self.grouped_controller_names()
             ]
             widths = [max(len(h), *(len(c[i]) for c in cells)) for i, h in enumerate(headers)]
             lines.append(
                 "  ".join(
-                    h.ljust(w) if i == 0 else h.rjust(w)
+                    h.ljust(w) if i < 3 else h.rjust(w)
                     for i, (h, w) in enumerate(zip(headers, widths, strict=True))
                 )
             )
@@ -294,20 +402,24 @@ class BenchmarkResult:
             for c in cells:
                 lines.append(
                     "  ".join(
-                        v.ljust(w) if i == 0 else v.rjust(w)
+                        v.ljust(w) if i < 3 else v.rjust(w)
                         for i, (v, w) in enumerate(zip(c, widths, strict=True))
                     )
                 )
         return "\n".join(lines)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (strict-JSON-ready: non-finite numbers become ``None``)."""
+        """Plain data (strict-JSON-ready: non-finite numbers become ``None``);
+        ``ctrl_dt`` is the suite's control interval [s] and ``tracks`` the controllers
+        grouped by track."""
         return _json_ready(
             {
                 "suite": self.suite.to_dict(),
                 "package_version": self.package_version,
                 "wall_time": self.wall_time,
+                "ctrl_dt": self.ctrl_dt,
                 "controllers": self.controllers,
+                "tracks": self.controllers_by_track(),
                 "references": {k: v.to_dict() for k, v in self.references.items()},
                 "mean_ratio": {n: self.mean_ratio(n) for n in self.controller_names},
                 "ceiling": self.ceiling,
@@ -336,9 +448,9 @@ class BenchmarkResult:
         """One line per sea state and controller (means over the seeds) as CSV text.
 
         Columns: sea state and its Hs [m], Tp [s], spectrum and drift [1/h], the
-        controller, the number of seeds, the summary figures (units in the column names)
-        and the held resistance of the reference rows [ohm]. Also written to ``path`` if
-        given.
+        controller, its track and tuning, the control interval it acted at [s], the number
+        of seeds, the summary figures (units in the column names) and the held resistance
+        of the reference rows [ohm]. Also written to ``path`` if given.
         """
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
@@ -351,6 +463,9 @@ class BenchmarkResult:
                 "spectrum",
                 "sea_state_drift_per_h",
                 "controller",
+                "track",
+                "tuning",
+                "ctrl_dt_s",
                 "n_seeds",
                 *keys,
                 "resistance_ohm",
@@ -362,7 +477,8 @@ class BenchmarkResult:
             writer.writerow(
                 [
                     sea.name, sea.sea_state.Hs, sea.sea_state.Tp, sea.sea_state.spectrum,
-                    sea.sea_state_drift, row.controller, len(row.evaluation.seeds),
+                    sea.sea_state_drift, row.controller, row.track, row.tuning,
+                    repr(row.ctrl_dt), len(row.evaluation.seeds),
                     *(repr(summary[k]) for k in keys),
                     "" if row.resistance is None else repr(row.resistance),
                 ]

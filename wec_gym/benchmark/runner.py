@@ -3,7 +3,12 @@
 :func:`run_benchmark` builds each controller for the env config of each sea state (or
 runs it on its own env config), evaluates it on the suite's evaluation seeds beside the
 references of :mod:`wec_gym.benchmark.references`, and records the time series that the
-report draws.
+report draws. Every row acts at the suite's control interval
+(:attr:`~wec_gym.benchmark.BenchmarkSuite.ctrl_dt`); a controller made for another one
+is refused. A controller may declare its track and tuning
+(:data:`~wec_gym.benchmark.results.TRACKS`, :data:`~wec_gym.benchmark.results.TUNINGS`)
+by being passed as a :class:`LabelledController`; otherwise the runner infers them from
+what the benchmark gives it (:func:`inferred_labels`).
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -22,15 +28,118 @@ from ..envs.wave_to_wire import WaveToWireEnv
 from ..evaluation import EvaluationResult, evaluate, wrap_for
 from ..version import __version__
 from .references import ORACLE, REFERENCES, TUNED_CONSTANT, ReferenceLoads, reference_loads
-from .results import BenchmarkResult, BenchmarkRow, Trace
+from .results import TRACKS, TUNINGS, BenchmarkResult, BenchmarkRow, Trace, require_label
 from .suites import BenchmarkSuite, resolve_suite
 
-__all__ = ["TRACE_START", "TRACE_WINDOW", "run_benchmark"]
+__all__ = [
+    "REFERENCE_LABELS",
+    "TRACE_START",
+    "TRACE_WINDOW",
+    "ControllerEntry",
+    "LabelledController",
+    "inferred_labels",
+    "run_benchmark",
+]
 
 #: Length of the recorded time-series window [s].
 TRACE_WINDOW = 60.0
 #: Start of the recorded window after the first observation, where the episode allows [s].
 TRACE_START = 120.0
+
+#: ``(track, tuning, description)`` of the two reference rows: the oracle is tuned per
+#: sea state on other realisations of it; the tuned constant on the evaluation episodes
+#: themselves, which no device can know in advance.
+REFERENCE_LABELS: dict[str, tuple[str, str, str]] = {
+    ORACLE: (
+        "told-sea-state",
+        "per-sea-state",
+        "the golden-section optimum of a constant resistance for the sea state, found on "
+        "other realisations of it",
+    ),
+    TUNED_CONSTANT: (
+        "clairvoyant",
+        "per-sea-state",
+        "the best constant resistance for the evaluation episodes themselves",
+    ),
+}
+
+
+@dataclass(frozen=True)
+class LabelledController:
+    """A controller with its track, its tuning and a one-line description.
+
+    Pass it as a value of ``run_benchmark``'s ``controllers`` to declare what the
+    controller sees and what it was fitted to; the row then carries these labels.
+
+    Parameters
+    ----------
+    controller : Predictor or callable
+        A Predictor, or a factory ``factory(env_config) -> Predictor``.
+    track : str
+        What it sees while it runs, one of :data:`~wec_gym.benchmark.results.TRACKS`:
+        ``"blind"`` (its own measurements only), ``"told-sea-state"`` or
+        ``"clairvoyant"``.
+    tuning : str
+        What its parameters were fitted to, one of
+        :data:`~wec_gym.benchmark.results.TUNINGS`: ``"per-sea-state"``,
+        ``"per-scatter"`` or ``"none"``.
+    description : str
+        One line for the report.
+    """
+
+    controller: Any
+    track: str
+    tuning: str
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        require_label("track", self.track, TRACKS)
+        require_label("tuning", self.tuning, TUNINGS)
+        if isinstance(self.controller, LabelledController):
+            raise TypeError(
+                "controller must be a Predictor or a factory, not a LabelledController"
+            )
+        if not isinstance(self.description, str):
+            raise TypeError(f"description must be a string; got {self.description!r}")
+
+
+def _is_predictor(controller: Any) -> bool:
+    """Whether ``controller`` is a Predictor (a class with ``predict`` is a factory)."""
+    return not isinstance(controller, type) and callable(getattr(controller, "predict", None))
+
+
+def inferred_labels(controller: Any, *, ceiling: bool = False) -> tuple[str, str]:
+    """The ``(track, tuning)`` the runner gives a controller that declares none.
+
+    The most the benchmark gives it: the ceiling is ``"clairvoyant"``; a factory is
+    built with the env config of each sea state, which holds the sea state, so it is
+    ``"told-sea-state"`` and ``"per-sea-state"``; a Predictor is ``"told-sea-state"``
+    if it observes the sea state (``observes_sea_state``), else ``"blind"``, and
+    ``"per-scatter"`` if it was made for an env config of its own (a trained policy:
+    fitted once on that env's seas), else ``"none"``.
+
+    Parameters
+    ----------
+    controller : Predictor or callable
+        The controller (not a :class:`LabelledController`).
+    ceiling : bool
+        Whether it is the run's ceiling.
+
+    Returns
+    -------
+    (str, str)
+        Track and tuning.
+    """
+    if not _is_predictor(controller):
+        return ("clairvoyant" if ceiling else "told-sea-state"), "per-sea-state"
+    if ceiling:
+        track = "clairvoyant"
+    elif bool(getattr(controller, "observes_sea_state", False)):
+        track = "told-sea-state"
+    else:
+        track = "blind"
+    made_for_own_env = getattr(controller, "env_config", None) is not None
+    return track, ("per-scatter" if made_for_own_env else "none")
 
 
 def _same_plant(a: EnvConfig, b: EnvConfig) -> bool:
@@ -50,7 +159,8 @@ def _check_controllers(controllers: Any) -> dict[str, Any]:
     if not controllers:
         raise ValueError("controllers must hold at least one controller; got an empty mapping")
     out: dict[str, Any] = {}
-    for name, controller in controllers.items():
+    for name, entry in controllers.items():
+        controller = entry.controller if isinstance(entry, LabelledController) else entry
         if not isinstance(name, str) or not name.strip():
             raise TypeError(f"controllers must be keyed by non-empty names; got {name!r}")
         if name in REFERENCES:
@@ -58,8 +168,7 @@ def _check_controllers(controllers: Any) -> dict[str, Any]:
                 f"controllers must not use the reference names {list(REFERENCES)}, which "
                 f"run() adds itself; got {name!r}"
             )
-        predict = getattr(controller, "predict", None)
-        if not callable(predict) and not callable(controller):
+        if not _is_predictor(controller) and not callable(controller):
             raise TypeError(
                 f"controllers[{name!r}] must have a method predict(observation, state=None, "
                 "episode_start=None, deterministic=True) -> (action, state), or be a factory "
@@ -69,12 +178,21 @@ def _check_controllers(controllers: Any) -> dict[str, Any]:
     return out
 
 
+def _labels(name: str, entry: Any, ceiling: str | None) -> tuple[str, str, str, bool]:
+    """``(track, tuning, description, declared)`` of one entry of ``controllers``."""
+    if isinstance(entry, LabelledController):
+        if name == ceiling and entry.track != "clairvoyant":
+            raise ValueError(
+                f"controllers[{name!r}] is the ceiling, a non-causal reference, so its track "
+                f"must be 'clairvoyant'; it declares {entry.track!r}"
+            )
+        return entry.track, entry.tuning, entry.description, True
+    track, tuning = inferred_labels(entry, ceiling=name == ceiling)
+    return track, tuning, "", False
+
+
 def _own_env_config(name: str, controller: Any) -> EnvConfig | None:
-    own = (
-        getattr(controller, "env_config", None)
-        if callable(getattr(controller, "predict", None))
-        else None
-    )
+    own = getattr(controller, "env_config", None) if _is_predictor(controller) else None
     if own is None:
         return None
     if isinstance(own, dict):
@@ -87,10 +205,10 @@ def _own_env_config(name: str, controller: Any) -> EnvConfig | None:
 
 
 def _build(name: str, controller: Any, cfg: EnvConfig) -> Predictor:
-    if callable(getattr(controller, "predict", None)):
+    if _is_predictor(controller):
         return controller
     built = controller(cfg)
-    if not callable(getattr(built, "predict", None)):
+    if not _is_predictor(built):
         raise TypeError(
             f"controllers[{name!r}] is a factory, so it must return a Predictor (an object "
             f"with predict); it returned {type(built).__name__}"
@@ -104,8 +222,12 @@ def _progress(total: int, enabled: bool) -> Any:
     return tqdm(total=total, unit="run", desc="benchmark", disable=not enabled)
 
 
+#: What ``run_benchmark`` takes per name: a Predictor, a factory, or either with labels.
+ControllerEntry = Predictor | Callable[[EnvConfig], Predictor] | LabelledController
+
+
 def run_benchmark(
-    controllers: Mapping[str, Predictor | Callable[[EnvConfig], Predictor]],
+    controllers: Mapping[str, ControllerEntry],
     suite: str | BenchmarkSuite = "quick",
     *,
     progress: bool = True,
@@ -118,21 +240,25 @@ def run_benchmark(
     For each sea state, the references (:func:`reference_loads`) are found (or taken from
     the cache), then the oracle, the tuned constant and every controller run one episode
     per evaluation seed with :func:`~wec_gym.evaluation.evaluate`: the same seeds, so the
-    same waves, for all. A controller's ratio to the oracle is its load power divided by
-    the oracle's on the same seed, averaged over the seeds.
+    same waves, and the same control interval (the suite's ``ctrl_dt``), for all. A
+    controller's ratio to the oracle is its load power divided by the oracle's on the
+    same seed, averaged over the seeds.
 
     Parameters
     ----------
-    controllers : mapping of str to Predictor or callable
-        Name to controller. A :class:`~wec_gym.evaluation.Predictor` runs as it is; a
+    controllers : mapping of str to Predictor, callable or LabelledController
+        Name to controller; a :class:`LabelledController` declares the controller's
+        track and tuning, which are otherwise inferred (:func:`inferred_labels`). A
+        :class:`~wec_gym.evaluation.Predictor` runs as it is; a
         callable without ``predict`` is a factory, called with the env config of each sea
         state (``factory(env_config) -> Predictor``), so that a baseline can build (and
         tune) itself for it; if what it builds has an ``env_config`` of its own (more
         observations), it runs on that, with the suite's sea and episode settings. A Predictor with an ``env_config`` attribute (a trained
         policy, see :func:`agents.policies.load_policy`) runs on its own env config
         (observations, history, ``ctrl_dt``) with the suite's sea state and episode
-        settings substituted (:meth:`BenchmarkSuite.env_config_for`); its plant must be
-        the suite's. The names ``"oracle"`` and ``"tuned-constant"`` are taken.
+        settings substituted (:meth:`BenchmarkSuite.env_config_for`); its plant and its
+        ``ctrl_dt`` must be the suite's. The names ``"oracle"`` and ``"tuned-constant"``
+        are taken.
     suite : str or BenchmarkSuite
         ``"quick"``, ``"full"`` (:data:`SUITES`) or a suite of one's own.
     progress : bool
@@ -147,7 +273,7 @@ def run_benchmark(
         The name, among ``controllers``, of a non-causal reference (the clairvoyant
         preview of :mod:`agents.preview`): every row then also reports the share of the
         oracle-to-ceiling gap it closes (:meth:`BenchmarkResult.gap_closed`), and the
-        ceiling is never the "best controller".
+        ceiling is never the "best controller". Its track is ``"clairvoyant"``.
 
     Returns
     -------
@@ -157,8 +283,10 @@ def run_benchmark(
     ------
     ValueError
         If ``suite`` is an unknown name, ``controllers`` is empty or uses a reference
-        name, ``ceiling`` is not one of them, or a controller's plant differs from the
-        suite's.
+        name, ``ceiling`` is not one of them (or declares another track than
+        ``"clairvoyant"``), or a controller's plant or control interval differs from the
+        suite's (checked before anything runs for a controller with its own env config,
+        when it is built for a factory).
     TypeError
         If ``controllers`` is not a mapping, or a controller has no ``predict`` and is not
         a factory (or its factory returns no Predictor).
@@ -169,6 +297,7 @@ def run_benchmark(
         raise ValueError(
             f"ceiling must be the name of one of the controllers {list(checked)}; got {ceiling!r}"
         )
+    labels = {name: _labels(name, controllers[name], ceiling) for name in checked}
     own = {name: _own_env_config(name, c) for name, c in checked.items()}
     for name, cfg in own.items():
         if cfg is not None and not _same_plant(cfg, suite.env_config):
@@ -177,17 +306,28 @@ def run_benchmark(
                 f"than the suite's; the oracle of suite {suite.name!r} is computed for the "
                 "suite's env_config.config"
             )
-    meta: dict[str, dict[str, Any]] = {
-        ref: {"kind": "reference", "type": "constant", "run_dir": None, "own_env_config": False}
-        for ref in REFERENCES
-    }
+        if cfg is not None:
+            suite.check_control_interval(cfg, f"controllers[{name!r}]")
+    meta: dict[str, dict[str, Any]] = {}
+    for reference in REFERENCES:
+        track, tuning, description = REFERENCE_LABELS[reference]
+        meta[reference] = {
+            "kind": "reference", "type": "constant", "run_dir": None, "own_env_config": False,
+            "track": track, "tuning": tuning, "labels_declared": True,
+            "description": description,
+        }  # fmt: skip
     for name, c in checked.items():
         run_dir = getattr(c, "run_dir", None)
+        track, tuning, description, declared = labels[name]
         meta[name] = {
-            "kind": "predictor" if callable(getattr(c, "predict", None)) else "factory",
+            "kind": "predictor" if _is_predictor(c) else "factory",
             "type": type(c).__name__,
             "run_dir": None if run_dir is None else str(run_dir),
             "own_env_config": own[name] is not None,
+            "track": track,
+            "tuning": tuning,
+            "labels_declared": declared,
+            "description": description,
         }
     t_start = time.perf_counter()
     rows: list[BenchmarkRow] = []
@@ -214,6 +354,8 @@ def run_benchmark(
                     BenchmarkRow(
                         sea.name, ref_name, evaluation,
                         _ratio(evaluation, oracle_power), time.perf_counter() - t0, r,
+                        track=meta[ref_name]["track"], tuning=meta[ref_name]["tuning"],
+                        ctrl_dt=cfg.ctrl_dt,
                     )
                 )  # fmt: skip
                 t0 = time.perf_counter()
@@ -232,13 +374,17 @@ def run_benchmark(
                             f"controllers[{name!r}] built a controller for another converter "
                             "(env_config.config) than the suite's"
                         )
+                    suite.check_control_interval(
+                        made_for, f"the controller that controllers[{name!r}] built"
+                    )
                     run_cfg = suite.env_config_for(sea, made_for)
                 built[(sea.name, name)] = (predictor, run_cfg)
                 evaluation = evaluate(predictor, run_cfg, suite.seeds, n_envs=n_envs)
                 rows.append(
                     BenchmarkRow(
                         sea.name, name, evaluation, _ratio(evaluation, oracle_power),
-                        time.perf_counter() - t0,
+                        time.perf_counter() - t0, track=meta[name]["track"],
+                        tuning=meta[name]["tuning"], ctrl_dt=run_cfg.ctrl_dt,
                     )
                 )  # fmt: skip
                 bar.update(1)

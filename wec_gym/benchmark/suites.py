@@ -1,9 +1,10 @@
 """The benchmark's suites: sea states, held-out seeds and episode settings.
 
 A :class:`BenchmarkSuite` fixes the sea states (:class:`BenchmarkSeaState`), the
-held-out evaluation seeds (outside :data:`TRAINING_SEEDS`), the oracle's seeds and the
-episode settings; :data:`SUITES` holds the two standard ones, :data:`QUICK` and
-:data:`FULL`.
+held-out evaluation seeds (outside :data:`TRAINING_SEEDS`), the oracle's seeds, the
+episode settings and the control interval at which every row acts
+(:attr:`BenchmarkSuite.ctrl_dt`); :data:`SUITES` holds the two standard ones,
+:data:`QUICK` and :data:`FULL`, both at :data:`CONTROL_INTERVAL`.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from ..envs.sea_states import RegularSea, SeaState
 from ..physics.checks import require_in_range, require_seeds
 
 __all__ = [
+    "CONTROL_INTERVAL",
     "FULL",
     "QUICK",
     "SUITES",
@@ -31,7 +33,18 @@ __all__ = [
 #: Wave seeds reserved for training; evaluation seeds must lie outside them.
 TRAINING_SEEDS = range(0, 100)
 
+#: Control interval of the standard suites and the default of a suite's env config [s]:
+#: the interval the shipped policies were trained at (``ctrl_dt=0.5`` in their
+#: ``config.json``), so that they, the baselines, the references and the ceiling all
+#: decide once every 0.5 s.
+CONTROL_INTERVAL = 0.5
+
 _SPECTRUM_ABBREVIATIONS = {"pierson-moskowitz": "PM", "jonswap": "JONSWAP", "bretschneider": "BS"}
+
+
+def _standard_env_config() -> EnvConfig:
+    """The env config of the standard suites: the env's defaults at :data:`CONTROL_INTERVAL`."""
+    return EnvConfig(ctrl_dt=CONTROL_INTERVAL)
 
 
 def _name(name: str, value: Any) -> str:
@@ -126,8 +139,7 @@ class BenchmarkSuite:
         Evaluation wave seeds, one episode each per sea state and controller; outside
         :data:`TRAINING_SEEDS` (0-99) and the ``oracle_seeds``.
     episode_duration : float
-        Controlled time of each episode, a whole multiple of every evaluated
-        controller's ``ctrl_dt`` [s].
+        Controlled time of each episode, a whole multiple of the suite's ``ctrl_dt`` [s].
     warmup : float
         Simulated time before the first observation, at the env's geometric-mean
         resistance [s].
@@ -140,16 +152,21 @@ class BenchmarkSuite:
         The sea state whose time series :func:`~wec_gym.benchmark.run_benchmark` records for the report.
     env_config : EnvConfig
         The env of every controller that does not bring its own (the plant, the
-        observations, ``ctrl_dt``, the resistance range, ``n_components``); its sea and
-        episode settings are replaced by the suite's.
+        observations, the resistance range, ``n_components``); its sea and episode
+        settings are replaced by the suite's. Its ``ctrl_dt`` is the suite's control
+        interval (:attr:`ctrl_dt`). Default: the env's defaults at
+        :data:`CONTROL_INTERVAL`.
     description : str
         What the suite is for, one paragraph.
 
     Notes
     -----
-    The suite fixes the waves: a controller with its own env config (a trained policy)
-    runs with the suite's sea state, drift, warm-up, episode duration and number of wave
-    components substituted, so that it meets the same realisations as the baselines.
+    The suite fixes the waves and the control interval: a controller with its own env
+    config (a trained policy) runs with the suite's sea state, drift, warm-up, episode
+    duration and number of wave components substituted, so that it meets the same
+    realisations as the baselines; its ``ctrl_dt`` is never substituted (a policy
+    trained at one interval is another controller at another) but must equal the
+    suite's, or :meth:`env_config_for` refuses it.
     """
 
     name: str
@@ -160,7 +177,7 @@ class BenchmarkSuite:
     oracle_seeds: tuple[int, ...] = (0, 1, 2)
     tolerance: float = 0.01
     trace_sea_state: str = "seed-irregular"
-    env_config: EnvConfig = field(default_factory=EnvConfig)
+    env_config: EnvConfig = field(default_factory=_standard_env_config)
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -212,6 +229,34 @@ class BenchmarkSuite:
         object.__setattr__(self, "warmup", float(self.warmup))
         object.__setattr__(self, "episode_duration", float(self.episode_duration))
 
+    @property
+    def ctrl_dt(self) -> float:
+        """The suite's control interval, at which every row acts: ``env_config.ctrl_dt`` [s]."""
+        return self.env_config.ctrl_dt
+
+    def check_control_interval(self, env_config: EnvConfig, owner: str = "env_config") -> None:
+        """Refuse an env config that acts at another interval than the suite's.
+
+        Parameters
+        ----------
+        env_config : EnvConfig
+            A controller's own env config.
+        owner : str
+            What it belongs to, for the message (e.g. ``"controllers['ppo']"``).
+
+        Raises
+        ------
+        ValueError
+            If ``env_config.ctrl_dt`` differs from :attr:`ctrl_dt`.
+        """
+        if env_config.ctrl_dt != self.ctrl_dt:
+            raise ValueError(
+                f"{owner} acts every {env_config.ctrl_dt:g} s (its env_config.ctrl_dt), but "
+                f"every row of suite {self.name!r} acts every {self.ctrl_dt:g} s (the suite's "
+                f"env_config.ctrl_dt): score it on a suite whose env_config has "
+                f"ctrl_dt={env_config.ctrl_dt:g}, or make it again for ctrl_dt={self.ctrl_dt:g}"
+            )
+
     def sea_state(self, name: str) -> BenchmarkSeaState:
         """The sea state called ``name``."""
         for sea in self.sea_states:
@@ -232,18 +277,26 @@ class BenchmarkSuite:
         sea : str or BenchmarkSeaState
             A sea state of the suite, or its name.
         base : EnvConfig, optional
-            The controller's own env config; default the suite's ``env_config``.
+            The controller's own env config; default the suite's ``env_config``. Its
+            ``ctrl_dt`` must be the suite's.
 
         Returns
         -------
         EnvConfig
             ``base`` with ``sea_state``, ``sea_state_drift``, ``warmup``,
             ``episode_duration`` and ``n_components`` of the suite.
+
+        Raises
+        ------
+        ValueError
+            If ``base`` acts at another control interval than the suite
+            (:meth:`check_control_interval`).
         """
         entry = sea if isinstance(sea, BenchmarkSeaState) else self.sea_state(sea)
         base = self.env_config if base is None else base
         if not isinstance(base, EnvConfig):
             raise TypeError(f"base must be an EnvConfig or None; got {type(base).__name__}")
+        self.check_control_interval(base, "base")
         return base.replace(
             sea_state=entry.sea_state,
             sea_state_drift=entry.sea_state_drift,
@@ -253,13 +306,15 @@ class BenchmarkSuite:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (the env config as :meth:`EnvConfig.to_dict`)."""
+        """Plain data (the env config as :meth:`EnvConfig.to_dict`; ``ctrl_dt`` [s] is
+        also given on its own)."""
         return {
             "name": self.name,
             "sea_states": [sea.to_dict() for sea in self.sea_states],
             "seeds": list(self.seeds),
             "episode_duration": self.episode_duration,
             "warmup": self.warmup,
+            "ctrl_dt": self.ctrl_dt,
             "oracle_seeds": list(self.oracle_seeds),
             "tolerance": self.tolerance,
             "trace_sea_state": self.trace_sea_state,
@@ -311,7 +366,8 @@ _DRIFTING = BenchmarkSeaState(
     ),
 )
 
-#: The full suite: seven sea states, five held-out seeds, 600 s episodes.
+#: The full suite: seven sea states, five held-out seeds, 600 s episodes, every row acting
+#: every 0.5 s.
 FULL = BenchmarkSuite(
     name="full",
     sea_states=(
@@ -331,12 +387,14 @@ FULL = BenchmarkSuite(
         "(Pierson-Moskowitz, Hs 0.8 m, Tp 2 pi/0.8 s), four sea states from the corners and "
         "the middle of the sweep grid (Hs 0.5-3 m, Tp 4-12 s, Pierson-Moskowitz and "
         "JONSWAP) and one whose sea grows during the episode; five held-out seeds "
-        "(1000-1004), 600 s episodes after 60 s of warm-up. The oracle is tuned on seeds "
-        "0-2 (on the wave at phase 0 for the regular wave)."
+        "(1000-1004), 600 s episodes after 60 s of warm-up; every controller acts every "
+        "0.5 s. The oracle is tuned on seeds 0-2 (on the wave at phase 0 for the regular "
+        "wave)."
     ),
 )
 
-#: The quick suite: three sea states, three held-out seeds, 300 s episodes.
+#: The quick suite: three sea states, three held-out seeds, 300 s episodes, every row
+#: acting every 0.5 s.
 QUICK = BenchmarkSuite(
     name="quick",
     sea_states=(_SEED_IRREGULAR, _SMALL_SHORT, _LARGE_LONG),
@@ -346,7 +404,8 @@ QUICK = BenchmarkSuite(
     description=(
         "A reduced suite for a first look: the seed study's irregular sea and the small-short "
         "and large-long corners of the sweep grid (Pierson-Moskowitz), three held-out seeds "
-        "(1000-1002), 300 s episodes after 60 s of warm-up; the oracle is tuned on seeds 0-2."
+        "(1000-1002), 300 s episodes after 60 s of warm-up, every controller acting every "
+        "0.5 s; the oracle is tuned on seeds 0-2."
     ),
 )
 
