@@ -1,13 +1,17 @@
 """The benchmark's protocol: one control interval for every row, track and tuning labels,
-one name per controller."""
+one name per controller, the results schema."""
 
 from __future__ import annotations
 
+import copy
+import functools
 import json
+from importlib import resources
 
 import numpy as np
 import pytest
 
+from agents import PreviewAgent
 from agents.suite import (
     PREVIEW,
     PREVIEW_SETTINGS,
@@ -32,8 +36,10 @@ from wec_gym.benchmark import (
     BenchmarkSuite,
     LabelledController,
     inferred_labels,
+    results_schema,
+    write_report,
 )
-from wec_gym.envs import EnvConfig, SeaState
+from wec_gym.envs import EnvConfig, RegularSea, SeaState
 
 #: One sea state, one held-out seed, 10 s episodes: the cheapest suite that runs.
 SUITE = BenchmarkSuite(
@@ -174,3 +180,63 @@ def test_one_name_is_one_controller():
     )
     only = default_controllers(preview=QUICK_PREVIEW_SETTINGS, baselines=False)
     assert list(only) == [QUICK_PREVIEW] and only[QUICK_PREVIEW].track == "clairvoyant"
+
+
+# ---------------------------------------------------------------------------- schema
+def test_the_schema_ships_in_the_package_and_is_draft_2020_12():
+    jsonschema = pytest.importorskip("jsonschema")
+    path = resources.files("wec_gym.benchmark").joinpath("results.schema.json")
+    assert path.is_file()
+    schema = results_schema()
+    assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    jsonschema.Draft202012Validator.check_schema(schema)
+    assert schema["properties"]["schema_version"]["const"] == benchmark.RESULTS_SCHEMA_VERSION
+    assert schema["$defs"]["track"]["enum"] == list(TRACKS)
+    assert schema["$defs"]["tuning"]["enum"] == list(TUNINGS)
+
+
+def _broken(data, change):
+    broken = copy.deepcopy(data)
+    change(broken)
+    return broken
+
+
+#: Both kinds of sea state (the regular one has a yardstick), one seed, 10 s episodes.
+SCHEMA_SUITE = BenchmarkSuite(
+    "schema", (*SUITE.sea_states, BenchmarkSeaState("regular", RegularSea(0.4, 0.8))), (1000,),
+    10.0, warmup=10.0, oracle_seeds=(0,), tolerance=0.05, trace_sea_state="irregular",
+)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def library_report(tmp_path_factory):
+    """A real report of a tiny run: a ceiling, declared and inferred labels, traces."""
+    controllers = {
+        "preview": LabelledController(
+            functools.partial(PreviewAgent, horizon=1.0, candidates=3, lookahead_dt=0.01),
+            "clairvoyant", "none", "a short look-ahead",
+        ),
+        "counter": DecisionCounter(),
+    }  # fmt: skip
+    result = benchmark.run(controllers, SCHEMA_SUITE, progress=False, ceiling="preview")
+    return write_report(result, tmp_path_factory.mktemp("library-report"))["json"]
+
+
+def test_a_real_results_file_validates_and_a_broken_one_does_not(library_report):
+    jsonschema = pytest.importorskip("jsonschema")
+    validator = jsonschema.Draft202012Validator(results_schema())
+    data = json.loads(library_report.read_text())
+    validator.validate(data)
+    assert data["ceiling"] == "preview" and set(data["yardsticks"]) == {"regular"}
+    breakages = {
+        "no rows": lambda d: d.pop("rows"),
+        "no control interval": lambda d: d.pop("ctrl_dt"),
+        "unknown track": lambda d: d["rows"][0].update(track="seeing"),
+        "unknown tuning": lambda d: d["controllers"]["counter"].update(tuning="weekly"),
+        "ratio as text": lambda d: d["rows"][0]["summary"].update(ratio_to_oracle="1.0"),
+        "negative interval": lambda d: d["suite"].update(ctrl_dt=-0.5),
+        "unknown top-level key": lambda d: d.update(extra=1),
+        "other version": lambda d: d.update(schema_version=2),
+    }
+    for what, change in breakages.items():
+        assert not validator.is_valid(_broken(data, change)), what

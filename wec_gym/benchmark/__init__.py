@@ -36,7 +36,8 @@ frequency-domain yardstick of the buoy: the mechanical power of the best passive
 damper and of complex-conjugate control (:func:`wec_gym.physics.regular_wave_bounds`).
 
 :func:`write_report` writes the result as Markdown (tables and a summary written from
-the numbers, grouped by track), JSON, CSV and PNG figures. This module imports neither torch nor
+the numbers, grouped by track), JSON (its JSON Schema, draft 2020-12, is
+:func:`results_schema`), CSV and PNG figures. This module imports neither torch nor
 stable-baselines3 (the vector envs of the latter only when ``n_envs > 1``) nor the
 controllers of :mod:`agents`, which sit above it.
 
@@ -60,11 +61,13 @@ from .references import (
 )
 from .report import write_report
 from .results import (
+    RESULTS_SCHEMA_VERSION,
     TRACKS,
     TUNINGS,
     BenchmarkResult,
     BenchmarkRow,
     Trace,
+    results_schema,
 )
 from .runner import (
     REFERENCE_LABELS,
@@ -96,6 +99,7 @@ __all__ = [
     "QUICK",
     "REFERENCES",
     "REFERENCE_LABELS",
+    "RESULTS_SCHEMA_VERSION",
     "SUITES",
     "TRACE_START",
     "TRACE_WINDOW",
@@ -116,6 +120,7 @@ __all__ = [
     "inferred_labels",
     "reference_loads",
     "resolve_suite",
+    "results_schema",
     "run",
     "run_benchmark",
     "write_report",

@@ -3,7 +3,8 @@
 :class:`BenchmarkRow` holds one controller's per-seed figures on one sea state, its
 ratio to the oracle and its two labels, :class:`Trace` a recorded window of one
 episode, and :class:`BenchmarkResult` all of them with the lookups (ratio, best
-controller, gap closed) and the plain outputs: a text table, JSON and CSV.
+controller, gap closed) and the plain outputs: a text table, JSON (its JSON Schema,
+draft 2020-12, ships beside this module: :func:`results_schema`) and CSV.
 
 Every row carries two labels, so that rows are compared on equal footing:
 
@@ -26,6 +27,7 @@ import io
 import json
 import math
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -37,18 +39,24 @@ from .references import REFERENCES, ReferenceLoads, yardstick
 from .suites import BenchmarkSuite
 
 __all__ = [
+    "RESULTS_SCHEMA_VERSION",
     "TRACKS",
     "TUNINGS",
     "BenchmarkResult",
     "BenchmarkRow",
     "Trace",
     "require_label",
+    "results_schema",
 ]
 
 #: What a controller sees while it runs, from least to most (see the module docstring).
 TRACKS = ("blind", "told-sea-state", "clairvoyant")
 #: What a controller's parameters were fitted to before it runs (see the module docstring).
 TUNINGS = ("per-sea-state", "per-scatter", "none")
+#: Version of the layout of :meth:`BenchmarkResult.to_dict`, its ``"schema_version"``.
+RESULTS_SCHEMA_VERSION = 1
+#: File name of the JSON Schema of the results, in this package.
+_SCHEMA_FILE = "results.schema.json"
 
 
 def require_label(name: str, value: Any, allowed: tuple[str, ...]) -> str:
@@ -66,6 +74,17 @@ def require_label(name: str, value: Any, allowed: tuple[str, ...]) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise ValueError(f"{name} must be one of {list(allowed)}; got {value!r}")
     return value
+
+
+def results_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of :meth:`BenchmarkResult.to_json`'s file.
+
+    Shipped as ``wec_gym/benchmark/results.schema.json``; validate a ``benchmark.json``
+    with any draft 2020-12 validator, e.g. ``jsonschema.validate(data, results_schema())``.
+    """
+    text = resources.files("wec_gym.benchmark").joinpath(_SCHEMA_FILE).read_text(encoding="utf-8")
+    schema: dict[str, Any] = json.loads(text)
+    return schema
 
 
 def _json_ready(value: Any) -> Any:
@@ -409,11 +428,12 @@ class BenchmarkResult:
         return "\n".join(lines)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (strict-JSON-ready: non-finite numbers become ``None``);
-        ``ctrl_dt`` is the suite's control interval [s] and ``tracks`` the controllers
-        grouped by track."""
+        """Plain data (strict-JSON-ready: non-finite numbers become ``None``), in the
+        layout of :func:`results_schema`; ``ctrl_dt`` is the suite's control interval [s]
+        and ``tracks`` the controllers grouped by track."""
         return _json_ready(
             {
+                "schema_version": RESULTS_SCHEMA_VERSION,
                 "suite": self.suite.to_dict(),
                 "package_version": self.package_version,
                 "wall_time": self.wall_time,
