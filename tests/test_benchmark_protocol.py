@@ -1,11 +1,14 @@
 """The benchmark's protocol: one control interval for every row, track and tuning labels,
-one name per controller, the results schema."""
+one name per controller, outside controllers on the command line, the results schema."""
 
 from __future__ import annotations
 
 import copy
 import functools
 import json
+import re
+import sys
+import textwrap
 from importlib import resources
 
 import numpy as np
@@ -22,7 +25,7 @@ from agents.suite import (
     default_controllers,
     preview_name,
 )
-from training.benchmark_cli import shipped_policy_dirs
+from training.benchmark_cli import load_controller, load_suite, shipped_policy_dirs
 from wec_gym import benchmark
 from wec_gym.benchmark import (
     CONTROL_INTERVAL,
@@ -39,6 +42,7 @@ from wec_gym.benchmark import (
     results_schema,
     write_report,
 )
+from wec_gym.cli import main
 from wec_gym.envs import EnvConfig, RegularSea, SeaState
 
 #: One sea state, one held-out seed, 10 s episodes: the cheapest suite that runs.
@@ -240,3 +244,159 @@ def test_a_real_results_file_validates_and_a_broken_one_does_not(library_report)
     }
     for what, change in breakages.items():
         assert not validator.is_valid(_broken(data, change)), what
+
+
+# ---------------------------------------------------------------------------- outside controllers
+OUTSIDE_MODULE = "outside_controllers_for_the_benchmark"
+OUTSIDE_SOURCE = '''
+"""Controllers from outside the project, as a user would write them."""
+
+import numpy as np
+
+from wec_gym.benchmark import BenchmarkSeaState, BenchmarkSuite, LabelledController
+from wec_gym.envs import SeaState
+
+SUITE = BenchmarkSuite(
+    "outside", (BenchmarkSeaState("irregular", SeaState(0.8, 2 * np.pi / 0.8)),), (1000,),
+    10.0, warmup=10.0, oracle_seeds=(0,), tolerance=0.05, trace_sea_state="irregular",
+)
+
+
+class HighLoad:
+    """Holds a resistance high in the range: action 0.5."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        batch = np.asarray(observation).ndim > 1
+        shape = (len(observation), 1) if batch else (1,)
+        return np.full(shape, 0.5, dtype=np.float32), state
+
+
+def factory(env_config):
+    return HighLoad()
+
+
+labelled = LabelledController(factory, "blind", "none", "holds action 0.5")
+predictor = HighLoad()
+NOT_A_CONTROLLER = 3.0
+
+
+def returns_nothing(env_config):
+    return None
+'''
+
+
+@pytest.fixture(scope="module")
+def outside(tmp_path_factory):
+    """The module of outside controllers, importable for the tests of this file."""
+    folder = tmp_path_factory.mktemp("outside")
+    (folder / f"{OUTSIDE_MODULE}.py").write_text(textwrap.dedent(OUTSIDE_SOURCE))
+    with pytest.MonkeyPatch.context() as patch:
+        patch.syspath_prepend(str(folder))
+        yield OUTSIDE_MODULE
+        sys.modules.pop(OUTSIDE_MODULE, None)
+
+
+@pytest.fixture(scope="module")
+def cli_report(outside, tmp_path_factory):
+    """``wec-gym benchmark`` with an outside factory, predictor and labelled factory."""
+    out = tmp_path_factory.mktemp("report")
+    status = main(
+        ["benchmark", "--suite", f"{outside}:SUITE", "--policies", "--no-baselines",
+         "--no-ceiling", "--no-progress", "--controller", f"{outside}:factory",
+         f"declared={outside}:labelled", "--controller", f"held={outside}:predictor",
+         "--output", str(out)]
+    )  # fmt: skip
+    assert status == 0
+    return out
+
+
+def test_an_outside_factory_is_scored_on_the_same_waves_through_the_cli(cli_report, outside):
+    data = json.loads((cli_report / "benchmark.json").read_text())
+    assert data["suite"]["name"] == "outside"
+    assert list(data["controllers"]) == [ORACLE, TUNED_CONSTANT, "factory", "declared", "held"]
+    meta = data["controllers"]
+    assert (meta["factory"]["track"], meta["factory"]["tuning"]) == (
+        "told-sea-state",
+        "per-sea-state",
+    )  # a factory is given the sea state: inferred
+    assert not meta["factory"]["labels_declared"]
+    assert (meta["declared"]["track"], meta["declared"]["tuning"]) == ("blind", "none")
+    assert meta["declared"]["description"] == "holds action 0.5"
+    assert (meta["held"]["kind"], meta["held"]["track"]) == ("predictor", "blind")
+    module = sys.modules[outside]
+    direct = benchmark.run({"mine": module.factory}, module.SUITE, progress=False, trace=False)
+    expected = direct.row("irregular", "mine").evaluation.mean_load_power.tolist()
+    rows = {r["controller"]: r for r in data["rows"]}
+    for name in ("factory", "declared", "held"):
+        assert rows[name]["per_seed"]["mean_load_power"] == expected  # the same waves
+        assert rows[name]["ctrl_dt"] == module.SUITE.ctrl_dt
+    assert rows[ORACLE]["per_seed"]["mean_load_power"] == (
+        direct.row("irregular", ORACLE).evaluation.mean_load_power.tolist()
+    )
+    assert "| declared | none | holds action 0.5 |" in (cli_report / "benchmark.md").read_text()
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("no_colon_here", r"--controller must be package.module:attr.*'no_colon_here'"),
+        ("a:b:c", r"--controller must be package.module:attr.*'a:b:c'"),
+        ("no_such_module_anywhere:factory", r"--controller 'no_such_module_anywhere:factory'"
+         r": no module named 'no_such_module_anywhere'"),
+        ("=x:y", r"--controller NAME=package.module:attr needs a non-empty NAME; got '=x:y'"),
+        ("{m}:missing", r"--controller '{m}:missing': module '{m}' has no attribute 'missing'"),
+        ("{m}:NOT_A_CONTROLLER", r"--controller '{m}:NOT_A_CONTROLLER' is a float: neither a "
+         r"Predictor"),
+        ("oracle={m}:factory", r"--controller 'oracle={m}:factory': the name 'oracle' is taken"),
+    ],
+)  # fmt: skip
+def test_a_bad_controller_spec_names_the_option_and_the_value(outside, spec, message, capsys):
+    spec, message = spec.format(m=outside), message.format(m=outside)
+    status = main(
+        ["benchmark", "--suite", f"{outside}:SUITE", "--policies", "--no-baselines",
+         "--no-ceiling", "--no-progress", "--controller", spec]
+    )  # fmt: skip
+    assert status == 2
+    err = capsys.readouterr().err
+    assert err.startswith("wec-gym: error: ")
+    assert len(err.splitlines()) == 1
+    assert re.search(message, err), err
+
+
+def test_an_outside_name_that_clashes_with_a_baseline_is_refused_before_running(outside, capsys):
+    status = main(
+        ["benchmark", "--suite", f"{outside}:SUITE", "--policies", "--no-ceiling",
+         "--no-progress", "--controller", f"wave-by-wave={outside}:factory"]
+    )  # fmt: skip
+    assert status == 2
+    assert "the name 'wave-by-wave' is taken by another row" in capsys.readouterr().err
+
+
+def test_an_outside_factory_that_builds_no_predictor_is_named(outside, capsys):
+    status = main(
+        ["benchmark", "--suite", f"{outside}:SUITE", "--policies", "--no-baselines",
+         "--no-ceiling", "--no-progress", "--controller", f"{outside}:returns_nothing"]
+    )  # fmt: skip
+    assert status == 2
+    err = capsys.readouterr().err
+    assert f"--controller '{outside}:returns_nothing' is a factory" in err
+    assert "returned NoneType" in err
+
+
+def test_the_cli_loads_suites_and_names_controllers(outside):
+    with pytest.raises(ValueError, match=r"--suite must be one of \['full', 'quick'\]"):
+        load_suite("weekly")
+    with pytest.raises(ValueError, match=r"--suite '.*:NOT_A_CONTROLLER' is a float, not a"):
+        load_suite(f"{outside}:NOT_A_CONTROLLER")
+    assert load_suite("quick") is QUICK
+    name, controller = load_controller(f"{outside}:predictor")
+    assert name == "predictor" and callable(controller.predict)
+    name, controller = load_controller(f"mine={outside}:labelled")
+    assert name == "mine" and isinstance(controller, LabelledController)
+    assert controller.track == "blind"
+
+
+def test_the_cli_results_file_validates(cli_report):
+    jsonschema = pytest.importorskip("jsonschema")
+    data = json.loads((cli_report / "benchmark.json").read_text())
+    jsonschema.Draft202012Validator(results_schema()).validate(data)

@@ -6,23 +6,43 @@ table. ``--full`` first retrains every shipped policy from scratch with the comm
 recorded in its ``config.json`` (``--skip-training`` evaluates the shipped ones
 instead), then scores them on the full suite and rewrites the report (by default in
 ``docs/``), with the written interpretation kept in ``benchmark_reading.md`` beside it.
+``--suite NAME`` or ``--suite package.module:attr`` scores on another suite, without
+retraining.
+
+``--controller [NAME=]package.module:attr ...`` adds controllers from outside the
+project, scored on the same waves as every other row: the attribute is a Predictor
+(anything with stable-baselines3's ``predict(observation, state, episode_start,
+deterministic)``), a factory ``factory(env_config) -> Predictor`` (a class taking the
+env config is one), or a :class:`wec_gym.benchmark.LabelledController` wrapping either
+to declare its track and tuning (otherwise inferred,
+:func:`wec_gym.benchmark.inferred_labels`). ``NAME`` defaults to the attribute's name.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import shlex
 import sys
 import time
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 from wec_gym.cli import build_parser
 
 from .cli import train_from_args
 
-__all__ = ["add_arguments", "retrain_policies", "run", "shipped_policy_dirs"]
+__all__ = [
+    "add_arguments",
+    "load_controller",
+    "load_object",
+    "load_suite",
+    "retrain_policies",
+    "run",
+    "shipped_policy_dirs",
+]
 
 
 def shipped_policy_dirs() -> list[Path]:
@@ -33,6 +53,130 @@ def shipped_policy_dirs() -> list[Path]:
     return sorted(p for p in root.iterdir() if (p / "config.json").is_file())
 
 
+def load_object(option: str, spec: str) -> Any:
+    """The object named by ``package.module:attr`` (``attr`` may be dotted).
+
+    Parameters
+    ----------
+    option : str
+        The command-line option the spec came from, for the messages (``"--controller"``).
+    spec : str
+        ``package.module:attr``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``option`` and ``spec``: no colon, an empty module or attribute, a module
+        that is not found, or an attribute that it does not have.
+    """
+    module_name, colon, attr = spec.partition(":")
+    if not colon or not module_name.strip() or not attr.strip() or ":" in attr:
+        raise ValueError(
+            f"{option} must be package.module:attr (one colon between a module and an "
+            f"attribute); got {spec!r}"
+        )
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as error:
+        missing = error.name or ""
+        if missing != module_name and not module_name.startswith(missing + "."):
+            raise  # the module exists, something it imports does not
+        raise ValueError(
+            f"{option} {spec!r}: no module named {missing!r} on the Python path"
+        ) from None
+    value: Any = module
+    for part in attr.split("."):
+        try:
+            value = getattr(value, part)
+        except AttributeError:
+            raise ValueError(
+                f"{option} {spec!r}: module {module_name!r} has no attribute {attr!r}"
+            ) from None
+    return value
+
+
+class _CheckedFactory:
+    """An outside factory whose product is checked to be a Predictor, with the spec named."""
+
+    def __init__(self, option: str, spec: str, factory: Any) -> None:
+        self.option, self.spec, self.factory = option, spec, factory
+
+    def __call__(self, env_config: Any) -> Any:
+        built = self.factory(env_config)
+        if isinstance(built, type) or not callable(getattr(built, "predict", None)):
+            raise ValueError(
+                f"{self.option} {self.spec!r} is a factory, so it must return a Predictor "
+                "(an object with predict(observation, state, episode_start, deterministic)); "
+                f"it returned {type(built).__name__}"
+            )
+        return built
+
+
+def load_controller(spec: str, option: str = "--controller") -> tuple[str, Any]:
+    """The name and the controller of one ``[NAME=]package.module:attr``.
+
+    Parameters
+    ----------
+    spec : str
+        ``package.module:attr``, optionally prefixed by ``NAME=``; without it the name is
+        the attribute's (its last dotted part).
+    option : str
+        The command-line option, for the messages.
+
+    Returns
+    -------
+    (str, object)
+        The row name and the controller: a Predictor as it is, a factory wrapped so that
+        its product is checked, a :class:`~wec_gym.benchmark.LabelledController` with its
+        controller treated alike.
+
+    Raises
+    ------
+    ValueError
+        Naming ``option`` and ``spec``: a bad spec (:func:`load_object`), an empty name,
+        or an attribute that is neither a Predictor nor a factory.
+    """
+    from wec_gym.benchmark import LabelledController
+
+    name, equals, target = spec.partition("=")
+    if not equals or ":" in name:
+        name, target = "", spec
+    elif not name.strip():
+        raise ValueError(f"{option} NAME=package.module:attr needs a non-empty NAME; got {spec!r}")
+    value = load_object(option, target)
+    name = name.strip() or target.partition(":")[2].rsplit(".", 1)[-1]
+    inner = value.controller if isinstance(value, LabelledController) else value
+    if not isinstance(inner, type) and callable(getattr(inner, "predict", None)):
+        return name, value
+    if not callable(inner):
+        raise ValueError(
+            f"{option} {spec!r} is a {type(inner).__name__}: neither a Predictor (an object "
+            "with predict(observation, state, episode_start, deterministic)) nor a factory "
+            "callable(env_config) -> Predictor"
+        )
+    checked = _CheckedFactory(option, spec, inner)
+    if isinstance(value, LabelledController):
+        return name, LabelledController(checked, value.track, value.tuning, value.description)
+    return name, checked
+
+
+def load_suite(spec: str) -> Any:
+    """The suite of ``--suite``: a standard name, or ``package.module:attr``."""
+    from wec_gym.benchmark import SUITES, BenchmarkSuite
+
+    if ":" not in spec:
+        if spec not in SUITES:
+            raise ValueError(
+                f"--suite must be one of {sorted(SUITES)} or package.module:attr of a "
+                f"BenchmarkSuite; got {spec!r}"
+            )
+        return SUITES[spec]
+    suite = load_object("--suite", spec)
+    if not isinstance(suite, BenchmarkSuite):
+        raise ValueError(f"--suite {spec!r} is a {type(suite).__name__}, not a BenchmarkSuite")
+    return suite
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``wec-gym benchmark``."""
     mode = parser.add_mutually_exclusive_group()
@@ -41,13 +185,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--full", action="store_true",
         help="retrain the shipped policies from their recorded commands, then the full suite",
     )  # fmt: skip
+    mode.add_argument(
+        "--suite", default=None, metavar="NAME|MODULE:ATTR",
+        help="score on this suite (quick, full, or a BenchmarkSuite importable as "
+        "package.module:attr) without retraining",
+    )  # fmt: skip
     parser.add_argument(
         "--skip-training", action="store_true",
         help="with --full: evaluate the shipped policies instead of retraining them",
     )  # fmt: skip
     parser.add_argument(
         "--policies", type=Path, nargs="*", default=None, metavar="RUN_DIR",
-        help="run directories of trained policies (default: the shipped ones)",
+        help="run directories of trained policies (default: the shipped ones; none if "
+        "given no directory)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--controller", nargs="+", action="extend", default=[],
+        metavar="[NAME=]MODULE:ATTR",
+        help="outside controllers: a Predictor, a factory(env_config) -> Predictor or a "
+        "wec_gym.benchmark.LabelledController, importable as package.module:attr",
+    )  # fmt: skip
+    parser.add_argument(
+        "--no-baselines", action="store_true",
+        help="leave out the baselines (the references, policies, outside controllers and "
+        "ceiling stay)",
     )  # fmt: skip
     parser.add_argument(
         "--output", type=Path, default=None,
@@ -56,7 +217,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--switching", choices=("tuned", "fixed"), default=None,
         help="tune the switching heuristic per sea state (row switching-tuned), or use "
-        "fixed resistances (switching-fixed) (default: fixed for --quick, tuned for --full)",
+        "fixed resistances (switching-fixed) (default: fixed, tuned for --full)",
     )  # fmt: skip
     parser.add_argument(
         "--no-ceiling", action="store_true",
@@ -97,16 +258,40 @@ def run(args: argparse.Namespace) -> int:
         default_controllers,
         preview_name,
     )
+    from wec_gym.benchmark import FULL, REFERENCES, write_report
     from wec_gym.benchmark import run as run_suite
-    from wec_gym.benchmark import write_report
 
     full = bool(args.full)
     if args.skip_training and not full:
         raise ValueError("--skip-training applies to --full only")
+    suite = load_suite(args.suite) if args.suite else load_suite("full" if full else "quick")
+    outside: dict[str, Any] = {}
+    for spec in args.controller:
+        name, controller = load_controller(spec)
+        if name in outside or name in REFERENCES:
+            raise ValueError(
+                f"--controller {spec!r}: the name {name!r} is taken; give another with "
+                "NAME=package.module:attr"
+            )
+        outside[name] = controller
     policy_dirs = shipped_policy_dirs() if args.policies is None else list(args.policies)
     for path in policy_dirs:
         if not (path / "config.json").is_file():
             raise ValueError(f"--policies: {str(path)!r} is not a run directory (no config.json)")
+    switching = args.switching or ("tuned" if full else "fixed")
+    preview = None
+    if not args.no_ceiling:
+        preview = PREVIEW_SETTINGS if suite is FULL else QUICK_PREVIEW_SETTINGS
+    # a clash of names is found before any retraining
+    taken = set(
+        default_controllers(switching=switching, preview=preview, baselines=not args.no_baselines)
+    ) | {path.name for path in policy_dirs}
+    for name in outside:
+        if name in taken:
+            raise ValueError(
+                f"--controller: the name {name!r} is taken by another row of the benchmark; "
+                "give another with NAME=package.module:attr"
+            )
     output = args.output if args.output is not None else (Path("docs") if full else None)
     if output is not None:
         output.mkdir(parents=True, exist_ok=True)
@@ -116,11 +301,24 @@ def run(args: argparse.Namespace) -> int:
             policy_dirs, Path("runs") / "benchmark", not args.no_progress
         )
     policies = [load_policy(path, name=path.name) for path in policy_dirs]
-    switching = args.switching or ("tuned" if full else "fixed")
-    preview = None if args.no_ceiling else (PREVIEW_SETTINGS if full else QUICK_PREVIEW_SETTINGS)
-    controllers = default_controllers(policies, switching=switching, preview=preview)
+    controllers: dict[str, Any] = dict(
+        default_controllers(
+            policies, switching=switching, preview=preview, baselines=not args.no_baselines
+        )
+    )
+    for name, controller in outside.items():
+        if name in controllers:
+            raise ValueError(
+                f"--controller: the name {name!r} is taken by another row of the benchmark; "
+                "give another with NAME=package.module:attr"
+            )
+        controllers[name] = controller
+    if not controllers:
+        raise ValueError(
+            "nothing to score: --no-baselines, --no-ceiling and no --policies or --controller"
+        )
     result = run_suite(
-        controllers, "full" if full else "quick", progress=not args.no_progress,
+        controllers, suite, progress=not args.no_progress,
         ceiling=None if preview is None else preview_name(preview),
     )  # fmt: skip
     print(result.table())
