@@ -400,3 +400,11 @@ def test_the_cli_results_file_validates(cli_report):
     jsonschema = pytest.importorskip("jsonschema")
     data = json.loads((cli_report / "benchmark.json").read_text())
     jsonschema.Draft202012Validator(results_schema()).validate(data)
+
+
+def test_a_policy_trained_on_a_coarser_plant_is_scored_on_the_suites():
+    """A controller's own sim_dt (a 4 ms training plant) gives way to the suite's plant."""
+    coarse = EnvConfig(ctrl_dt=SUITE.ctrl_dt, sim_dt=4e-3, observations=("velocity",))
+    cfg = SUITE.env_config_for("irregular", coarse)
+    assert cfg.sim_dt == SUITE.env_config.sim_dt == 1e-3
+    assert cfg.observations == ("velocity",)  # what the controller sees stays its own

@@ -34,7 +34,7 @@ import numpy as np
 import yaml
 
 import wec_gym
-from wec_gym.envs import EnvConfig
+from wec_gym.envs import VALIDATED_SIM_DT, EnvConfig
 from wec_gym.evaluation import evaluate
 
 __all__ = [
@@ -52,8 +52,6 @@ __all__ = [
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 #: Algorithms and the YAML file of each.
 ALGORITHMS = ("ppo", "sac", "recurrentppo")
-#: Integration step of the validated plant [s] (EnvConfig's default): evaluations run on it.
-VALIDATED_SIM_DT: float = EnvConfig.__dataclass_fields__["sim_dt"].default
 #: How the training envs run (see :func:`train`).
 VEC_ENVS = ("batched", "dummy")
 #: Wave seeds of the evaluations during training: held out from training (whose waves

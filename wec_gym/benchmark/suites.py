@@ -284,7 +284,9 @@ class BenchmarkSuite:
         -------
         EnvConfig
             ``base`` with ``sea_state``, ``sea_state_drift``, ``warmup``,
-            ``episode_duration`` and ``n_components`` of the suite.
+            ``episode_duration``, ``n_components`` and ``sim_dt`` of the suite: every
+            controller is scored on the suite's plant (the validated 1 ms one for the
+            standard suites), also a policy trained on a coarser one.
 
         Raises
         ------
@@ -303,6 +305,7 @@ class BenchmarkSuite:
             warmup=self.warmup,
             episode_duration=self.episode_duration,
             n_components=self.env_config.n_components,
+            sim_dt=self.env_config.sim_dt,
         )
 
     def to_dict(self) -> dict[str, Any]:

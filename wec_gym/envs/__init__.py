@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from .config import MAX_EPISODE_STEPS, EnvConfig
+from .config import MAX_EPISODE_STEPS, VALIDATED_SIM_DT, EnvConfig
 from .observations import OBSERVABLES, Observable, ObservationLayout
 from .sea_states import RegularSea, SeaState, SeaStateDistribution
 from .vector import WaveToWireVectorEnv
@@ -23,6 +23,7 @@ __all__ = [
     "OBSERVABLES",
     "SCATTER_ENV_ID",
     "TRAINING_SCATTER",
+    "VALIDATED_SIM_DT",
     "EnvConfig",
     "Observable",
     "ObservationLayout",

@@ -20,12 +20,15 @@ from ..physics.serialization import from_dict, to_dict
 from .observations import DEFAULT_OBSERVATIONS, OBSERVABLES, ObservationLayout
 from .sea_states import RegularSea, SeaState, SeaStateDistribution
 
-__all__ = ["MAX_EPISODE_STEPS", "EnvConfig"]
+__all__ = ["MAX_EPISODE_STEPS", "VALIDATED_SIM_DT", "EnvConfig"]
 
 #: Episode length in control steps at the defaults (300 s at ``ctrl_dt`` = 0.25 s). The v1
 #: env truncates itself after ``episode_duration`` (:attr:`EnvConfig.episode_steps`); v0
 #: was registered with this limit whatever its ``ctrl_dt``.
 MAX_EPISODE_STEPS = 1200
+#: The validated plant's integration step [s], the default ``sim_dt``: held-out
+#: evaluations, the benchmark and the optimum run on it, whatever a policy trained on.
+VALIDATED_SIM_DT = 1e-3
 
 
 def _number(
@@ -81,7 +84,7 @@ class EnvConfig:
     config: WECConfig = field(default_factory=WECConfig.paper)
     sea_state: SeaState | SeaStateDistribution | RegularSea = field(default_factory=SeaState)
     ctrl_dt: float = 0.25
-    sim_dt: float = 1e-3
+    sim_dt: float = VALIDATED_SIM_DT
     resistance_range: tuple[float, float] = DEFAULT_RESISTANCE_RANGE
     reward_scale: float = 1e-3
     observations: tuple[str, ...] = DEFAULT_OBSERVATIONS
