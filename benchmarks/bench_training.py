@@ -8,7 +8,9 @@ side by side in one run:
   thread count (the set-up before the batched env);
 - ``batched``: the batched env (:class:`~wec_gym.envs.sb3_vec_env.WaveToWireVecEnv`,
   what ``wec-gym train`` uses) with the same torch threads;
-- ``batched, 1 torch thread``: the same with ``torch.set_num_threads(1)``.
+- ``batched, 1 torch thread``: the same with ``torch.set_num_threads(1)``;
+- ``batched, 1 torch thread, sim_dt 4 ms``: the same on the cheaper training plant
+  (``--sim-dt``; 125 substeps per control interval instead of 500).
 
 The env is timed from outside the learner: a ``VecEnvWrapper`` adds up the wall time of
 ``step`` and ``reset``, so the share is the env's time over the whole ``learn`` call (the
@@ -59,7 +61,7 @@ class TimedVecEnv(VecEnvWrapper):
         return out
 
 
-def make_venv(kind: str, n_envs: int) -> VecEnv:
+def make_venv(kind: str, n_envs: int, sim_dt: float) -> VecEnv:
     """The ``n_envs`` training envs, as ``wec-gym train`` makes them for ``kind``."""
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
@@ -67,17 +69,18 @@ def make_venv(kind: str, n_envs: int) -> VecEnv:
     from wec_gym.envs import EnvConfig
     from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
 
+    kwargs = {**ENV_KWARGS, "sim_dt": sim_dt}
     if kind == "dummy":
         return make_vec_env(
-            ENV_ID, n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv, env_kwargs=ENV_KWARGS
+            ENV_ID, n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv, env_kwargs=kwargs
         )
-    env_config = EnvConfig(**ENV_KWARGS)  # type: ignore[arg-type]
+    env_config = EnvConfig(**kwargs)  # type: ignore[arg-type]
     venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
     venv.seed(0)
     return venv
 
 
-def measure(algo: str, kind: str, steps: int) -> tuple[float, float]:
+def measure(algo: str, kind: str, steps: int, sim_dt: float = 1e-3) -> tuple[float, float]:
     """``(env steps/s, env share of the wall time)`` of ``learn(steps)``."""
     from sb3_contrib import RecurrentPPO
     from stable_baselines3 import PPO, SAC
@@ -89,7 +92,7 @@ def measure(algo: str, kind: str, steps: int) -> tuple[float, float]:
     policy = hp.pop("policy")
     n_envs = hp.pop("n_envs", 1)
     hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
-    timed = TimedVecEnv(make_venv(kind, n_envs))
+    timed = TimedVecEnv(make_venv(kind, n_envs, sim_dt))
     venv = VecNormalize(timed, gamma=hp["gamma"])
     cls = {"ppo": PPO, "sac": SAC, "recurrentppo": RecurrentPPO}[algo]
     model = cls(policy, venv, seed=0, verbose=0, **hp)
@@ -107,18 +110,21 @@ def main() -> None:
     parser.add_argument("--ppo-steps", type=int, default=16384)
     parser.add_argument("--sac-steps", type=int, default=4000)
     parser.add_argument("--recurrentppo-steps", type=int, default=4096)
+    parser.add_argument("--sim-dt", type=float, default=4e-3, help="cheaper plant [s]")
     args = parser.parse_args()
     default_threads = torch.get_num_threads()
     gym.logger.min_level = 40
     print(f"torch {torch.__version__}, default threads {default_threads}")
-    print("algo          vec env   torch threads   env steps/s   env share")
+    print("algo          vec env   torch threads  sim_dt [ms]  env steps/s   env share")
     for algo in args.algos:
         steps = getattr(args, f"{algo}_steps")
-        for kind, threads in (("dummy", default_threads), ("batched", default_threads),
-                              ("batched", 1)):  # fmt: skip
+        for kind, threads, sim_dt in (("dummy", default_threads, 1e-3),
+                                      ("batched", default_threads, 1e-3), ("batched", 1, 1e-3),
+                                      ("batched", 1, args.sim_dt)):  # fmt: skip
             torch.set_num_threads(threads)
-            rate, share = measure(algo, kind, steps)
-            print(f"{algo:<13} {kind:<9} {threads:>13} {rate:>13.0f} {share:>11.0%}", flush=True)
+            rate, share = measure(algo, kind, steps, sim_dt)
+            print(f"{algo:<13} {kind:<9} {threads:>13} {sim_dt * 1e3:>12g} {rate:>12.0f} "
+                  f"{share:>11.0%}", flush=True)  # fmt: skip
         torch.set_num_threads(default_threads)
 
 

@@ -96,24 +96,80 @@ def main() -> None:
             journal.append(row)
             print(f"sim_dt {dt * 1e3:g} ms seed {s}: ratio {row['mean_ratio']:.4f}", flush=True)
     rows = [r for r in done.values() if json.loads(r["key"])[2] == args.timesteps]
+    args.output.write_text(page(rows, args))
+    print(f"written to {args.output}")
+
+
+def page(rows: list[dict[str, Any]], args: argparse.Namespace) -> str:
+    """The Markdown page of the study: method, scores per plant, paired differences."""
+    mean = {(r["sim_dt"], r["seed"]): float(np.mean(r["ratio"])) for r in rows}
+    seeds = sorted({seed for _, seed in mean})
     lines = [
-        "| sim_dt [ms] | training seeds | mean ratio to oracle [-] | spread over seeds [-] "
-        "| per seed [-] | training wall time per run [s] |",
+        "# Training on a coarser plant: does the policy care about the time step?",
+        "",
+        f"Written by `python benchmarks/training_time_step.py --seeds {' '.join(map(str, seeds))} "
+        f"--timesteps {args.timesteps}`. PPO specialists of the seed study's irregular sea "
+        "(Pierson-Moskowitz, Hs 0.8 m, Tp 7.85 s; the shipped PPO hyperparameters, "
+        f"`ctrl_dt` 0.5 s, five observed signals, {args.timesteps} env steps) are trained "
+        "with the plant integrated at `sim_dt` 1, 2.5 and 4 ms, with the same training "
+        "seeds, and every final policy (`model.zip`, no checkpoint selection) is scored "
+        f"on the validated 1 ms plant on the held-out wave seeds {EVAL_SEEDS[0]}-"
+        f"{EVAL_SEEDS[-1]}, as its ratio of load power to the golden-section oracle's "
+        "constant resistance on the same waves. The plant's load power is within 0.03 % of "
+        "its converged value at 1 ms and within 0.48 % at 4 ms, worst case over regular "
+        "and irregular waves and constant and jumping loads ([time_step.md](time_step.md)).",
+        "",
+        "| sim_dt [ms] | substeps per action | mean ratio to oracle [-] | std over training "
+        "seeds [-] | per training seed [-] | training wall time per run [s] |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
     for dt in SIM_DTS:
         chosen = sorted((r for r in rows if r["sim_dt"] == dt), key=lambda r: r["seed"])
         if not chosen:
             continue
-        means = np.array([r["mean_ratio"] for r in chosen])
-        walls = [r["train_wall_s"] for r in chosen]
+        means = np.array([mean[dt, r["seed"]] for r in chosen])
+        spread = means.std(ddof=1) if means.size > 1 else float("nan")
+        wall = np.nanmean([r["train_wall_s"] for r in chosen])
         lines.append(
-            f"| {dt * 1e3:g} | {', '.join(str(r['seed']) for r in chosen)} | {means.mean():.4f} "
-            f"| {means.std(ddof=1) if len(means) > 1 else float('nan'):.4f} "
-            f"| {', '.join(f'{m:.4f}' for m in means)} | {np.nanmean(walls):.0f} |"
+            f"| {dt * 1e3:g} | {round(ENV_KWARGS['ctrl_dt'] / dt)} | {means.mean():.4f} "
+            f"| {spread:.4f} | {', '.join(f'{m:.4f}' for m in means)} | {wall:.0f} |"
         )
-    args.output.with_suffix(".table.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    lines += [
+        "",
+        "Paired by training seed (the same seed trains on both plants), against 1 ms:",
+        "",
+        "| sim_dt [ms] | ratio difference per training seed [-] | mean difference [-] |",
+        "| --- | --- | --- |",
+    ]
+    for dt in SIM_DTS[1:]:
+        diffs = [mean[dt, s] - mean[SIM_DTS[0], s] for s in seeds if (dt, s) in mean]
+        if diffs:
+            lines.append(
+                f"| {dt * 1e3:g} | {', '.join(f'{d:+.4f}' for d in diffs)} "
+                f"| {np.mean(diffs):+.4f} |"
+            )
+    reference = np.array([mean[SIM_DTS[0], s] for s in seeds if (SIM_DTS[0], s) in mean])
+    if reference.size > 1:
+        spread = reference.std(ddof=1)
+        inside = [
+            f"{dt * 1e3:g} ms"
+            for dt in SIM_DTS[1:]
+            if any(k[0] == dt for k in mean)
+            and abs(np.mean([mean[dt, s] - mean[SIM_DTS[0], s] for s in seeds])) <= spread
+        ]
+        lines += [
+            "",
+            f"Rule: a coarser plant is as good for training where its mean paired difference "
+            f"lies within the 1 ms policies' standard deviation over training seeds "
+            f"({spread:.4f}). Within it: {', '.join(inside) if inside else 'none'}.",
+        ]
+    lines += [
+        "",
+        "Wall times are of runs two at a time on a two-core machine that was doing other "
+        "work; `benchmarks/bench_training.py` measures the speed of each plant alone.",
+        "",
+    ]
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
