@@ -507,7 +507,9 @@ def export_policy(run_dir: str | Path, destination: str | Path) -> Path:
     ``destination`` (the form shipped in ``wec_gym/data/policies``).
 
     The best model by held-out evaluation becomes ``model.zip`` (and its statistics
-    ``vecnormalize.pkl``); checkpoints and TensorBoard logs stay behind.
+    ``vecnormalize.pkl``); checkpoints and TensorBoard logs stay behind. A model card
+    (``README.md``, :mod:`training.model_cards`) is written beside them; the scores
+    join it when the benchmark has run (:func:`training.model_cards.write_model_card`).
     """
     import shutil
 
@@ -521,4 +523,7 @@ def export_policy(run_dir: str | Path, destination: str | Path) -> Path:
         shutil.copyfile(run_dir / "best_vecnormalize.pkl", destination / "vecnormalize.pkl")
     for name in ("config.json", "learning_curve.csv", "learning_curve.png"):
         shutil.copyfile(run_dir / name, destination / name)
+    from .model_cards import write_model_card
+
+    write_model_card(destination)
     return destination
