@@ -45,5 +45,5 @@ def test_a_card_states_the_task_the_training_and_the_scores(tmp_path):
     assert "| seed-irregular | 1000, 1001, 1002 | 1.1000 | 0.8516 - 1.3484 |" in card
     assert "9.0" not in card  # another controller's row is not this policy's score
     assert write_model_card(folder, benchmark).read_text() == card
-    with pytest.raises(ValueError, match="config.json"):
+    with pytest.raises(ValueError, match=r"config\.json"):
         model_card(tmp_path)

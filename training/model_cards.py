@@ -146,7 +146,10 @@ def model_card(
             f"{best['mean_load_power']:.1f} W at {best['timesteps']:.0f} env steps)",
         ]
     settings = {k: v for k, v in hp.items() if k not in ("policy", "n_envs")}
-    lines += ["", "Hyperparameters: " + ", ".join(f"`{k}={v}`" for k, v in sorted(settings.items()))]
+    lines += [
+        "",
+        "Hyperparameters: " + ", ".join(f"`{k}={v}`" for k, v in sorted(settings.items())),
+    ]
     rows = [r for r in (benchmark or {}).get("rows", []) if r.get("controller") == name]
     if rows:
         suite = benchmark.get("suite", {}) if benchmark else {}
