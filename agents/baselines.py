@@ -25,7 +25,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wec_gym.control import ConstantResistance
-from wec_gym.envs import EnvConfig, RegularSea, SeaState, SeaStateDistribution, WaveToWireEnv
+from wec_gym.envs import (
+    OBSERVABLES,
+    EnvConfig,
+    RegularSea,
+    SeaState,
+    SeaStateDistribution,
+    WaveToWireEnv,
+)
 from wec_gym.evaluation import evaluate
 from wec_gym.optimize import optimize_load
 from wec_gym.physics.waves import IrregularWave, estimate_sea_state
@@ -46,6 +53,7 @@ __all__ = [
     "EstimatedSeaStateAgent",
     "EstimatorMemory",
     "OptimalResistanceTable",
+    "SeaStateEstimator",
     "SeaStateInterpolator",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
@@ -160,6 +168,104 @@ class SeaStateOracleAgent(BatchPredictor[None]):
         return checked_action("resistance", r, self.env_config.resistance_range), None
 
 
+class SeaStateEstimator:
+    """Causal estimate of ``(Hs, Tp)`` from the observed elevation over a sliding window.
+
+    The estimator that the controllers without an oracle share
+    (:class:`EstimatedSeaStateAgent`, :class:`~agents.wave_by_wave.EstimatedWaveByWaveAgent`):
+    the newest elevation sample of each observation (one per control interval
+    ``ctrl_dt``) is appended to a record of at most ``window`` seconds; once the record
+    holds ``min_window`` seconds, every ``update_every`` seconds of the episode (counted
+    from its first observation) ``Hs`` and ``Tp`` are estimated from it by spectral
+    moments (:func:`wec_gym.physics.waves.estimate_sea_state`, assuming the site's
+    ``spectrum``). A record without variance (calm water) or a non-finite estimate gives
+    no estimate. The estimator holds no memory itself: the record and the step count are
+    passed in and returned, so that one estimator serves any number of envs.
+
+    Parameters
+    ----------
+    env_config : EnvConfig, optional
+        The env; it must observe ``"eta"``. Its ``ctrl_dt`` is the spacing of the
+        samples [s]. Default ``EnvConfig()``.
+    window : float
+        Length of the sliding window [s].
+    min_window : float
+        Record length needed before the first estimate [s], at most ``window``.
+    update_every : float
+        Time between estimates [s].
+    spectrum : str
+        Assumed spectrum shape of the site.
+    owner : str
+        The controller that reads the elevation, for the messages.
+
+    Attributes
+    ----------
+    window, min_window, update_every : int
+        The three lengths in control intervals (at least 1 each) [-].
+    """
+
+    def __init__(
+        self,
+        env_config: EnvConfig | None = None,
+        window: float = 600.0,
+        min_window: float = 120.0,
+        update_every: float = 30.0,
+        spectrum: str = "pierson-moskowitz",
+        owner: str = "SeaStateEstimator",
+    ) -> None:
+        self.env_config = cfg = require_env_config(env_config, owner)
+        self.eta_index = observed_index(cfg, "eta", owner)
+        self.eta_scale = OBSERVABLES["eta"].scale
+        self.ctrl_dt = cfg.ctrl_dt
+        window, min_window = _positive("window", window), _positive("min_window", min_window)
+        if min_window > window:
+            raise ValueError(
+                f"min_window must be in (0, window = {window:g}] s; got {min_window!r}"
+            )
+        self.window = max(1, round(window / cfg.ctrl_dt))
+        self.min_window = max(1, round(min_window / cfg.ctrl_dt))
+        self.update_every = max(1, round(_positive("update_every", update_every) / cfg.ctrl_dt))
+        IrregularWave(Hs=1.0, Tp=8.0, spectrum=spectrum)  # type: ignore[arg-type]
+        self.spectrum = spectrum
+
+    def observe(
+        self, observation: NDArray[np.float64], record: tuple[float, ...], steps: int
+    ) -> tuple[tuple[float, ...], int, tuple[float, float] | None]:
+        """Take one observation's elevation sample; estimate when one is due.
+
+        Parameters
+        ----------
+        observation : ndarray
+            One observation of the env config's layout.
+        record : tuple of float
+            The window's elevation samples so far, oldest first [m].
+        steps : int
+            Observations seen in the episode before this one.
+
+        Returns
+        -------
+        record : tuple of float
+            The window with the new sample [m].
+        steps : int
+            Observations seen, this one included.
+        estimate : (float, float) or None
+            ``(Hs [m], Tp [s])`` when an estimate was due and the record gave one, else
+            ``None``.
+        """
+        sample = float(observation[self.eta_index]) * self.eta_scale
+        record = (*record, sample)[-self.window :]
+        steps += 1
+        if len(record) < self.min_window or steps % self.update_every != 0:
+            return record, steps, None
+        try:
+            hs, tp = estimate_sea_state(np.array(record), self.ctrl_dt, spectrum=self.spectrum)
+        except ValueError:  # a flat record (calm water): no estimate
+            return record, steps, None
+        if not (math.isfinite(hs) and math.isfinite(tp) and tp > 0.0):
+            return record, steps, None
+        return record, steps, (hs, tp)
+
+
 class EstimatorMemory(NamedTuple):
     """What :class:`EstimatedSeaStateAgent` remembers of one env's episode.
 
@@ -185,11 +291,13 @@ class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
     """Estimates Hs and Tp from the observed elevation and looks the optimum up.
 
     What a deployment of the seed study's method would do: no oracle, only the newest
-    elevation sample of each observation collected over a sliding window (spectral
-    moments, see :func:`wec_gym.physics.waves.estimate_sea_state`), then the sweep
-    table. Until ``min_window`` seconds have been seen it holds ``initial_resistance``.
-    The estimates of an episode are in its memory (:class:`EstimatorMemory`, the
-    ``state`` that ``predict`` returns).
+    elevation sample of each observation collected over a sliding window
+    (:class:`SeaStateEstimator`: spectral moments, see
+    :func:`wec_gym.physics.waves.estimate_sea_state`), then the sweep table. Until
+    ``min_window`` seconds have been seen it holds ``initial_resistance``; an update
+    that gives no estimate (calm water) keeps the resistance in force. The estimates of
+    an episode are in its memory (:class:`EstimatorMemory`, the ``state`` that
+    ``predict`` returns).
 
     Parameters
     ----------
@@ -227,19 +335,16 @@ class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
             raise TypeError(
                 f"table must be an OptimalResistanceTable or None; got {type(table).__name__}"
             )
-        self.eta_index = observed_index(cfg, "eta", "EstimatedSeaStateAgent")
+        self.estimator = estimator = SeaStateEstimator(
+            cfg, window, min_window, update_every, spectrum, owner="EstimatedSeaStateAgent"
+        )
+        self.eta_index = estimator.eta_index
         self.table = OptimalResistanceTable.default() if table is None else table
         self.ctrl_dt = cfg.ctrl_dt
         self.resistance_range = cfg.resistance_range
-        window, min_window = _positive("window", window), _positive("min_window", min_window)
-        if min_window > window:
-            raise ValueError(
-                f"min_window must be in (0, window = {window:g}] s; got {min_window!r}"
-            )
-        self.window = max(1, round(window / cfg.ctrl_dt))
-        self.min_window = max(1, round(min_window / cfg.ctrl_dt))
-        self.update_every = max(1, round(_positive("update_every", update_every) / cfg.ctrl_dt))
-        IrregularWave(Hs=1.0, Tp=8.0, spectrum=spectrum)  # type: ignore[arg-type]
+        self.window = estimator.window
+        self.min_window = estimator.min_window
+        self.update_every = estimator.update_every
         self.spectrum = spectrum
         if initial_resistance is None:
             middle = float(np.exp(np.log(self.table.dataset["R_opt"].values).mean()))
@@ -257,18 +362,12 @@ class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
         self, observation: NDArray[np.float64], memory: EstimatorMemory
     ) -> tuple[float, EstimatorMemory]:
         """Append the elevation sample, re-estimate when due, act on the table's optimum."""
-        record = (*memory.record, float(observation[self.eta_index]))[-self.window :]
-        steps = memory.steps + 1
+        record, steps, estimate = self.estimator.observe(observation, memory.record, memory.steps)
         resistance, estimates = memory.resistance, memory.estimates
-        if len(record) >= self.min_window and steps % self.update_every == 0:
-            try:
-                hs, tp = estimate_sea_state(np.array(record), self.ctrl_dt, spectrum=self.spectrum)
-            except ValueError:  # a flat record (calm water): keep the last resistance
-                pass
-            else:
-                estimates = (*estimates, (hs, tp))
-                r_min, r_max = self.resistance_range
-                resistance = min(max(self.table.resistance(hs, tp), r_min), r_max)
+        if estimate is not None:
+            estimates = (*estimates, estimate)
+            r_min, r_max = self.resistance_range
+            resistance = min(max(self.table.resistance(*estimate), r_min), r_max)
         action = checked_action("resistance", resistance, self.resistance_range)
         return action, EstimatorMemory(record, steps, resistance, estimates)
 
