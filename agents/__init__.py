@@ -11,6 +11,7 @@ from .baselines import (
     EstimatedSeaStateAgent,
     EstimatorMemory,
     OptimalResistanceTable,
+    SeaStateEstimator,
     SeaStateOracleAgent,
     SwitchingLoadAgent,
     tune_switching_agent,
@@ -19,6 +20,8 @@ from .policies import ObservationNormalization, RLPolicy, load_policy
 from .preview import PreviewAgent, PreviewObservation
 from .suite import default_controllers
 from .wave_by_wave import (
+    EstimatedLawMemory,
+    EstimatedWaveByWaveAgent,
     WaveByWaveAgent,
     WaveByWaveFactory,
     WaveByWaveTable,
@@ -30,13 +33,16 @@ from .wave_by_wave_table import tune_wave_by_wave_table
 __all__ = [
     "BatchPredictor",
     "ConstantLoadAgent",
+    "EstimatedLawMemory",
     "EstimatedSeaStateAgent",
+    "EstimatedWaveByWaveAgent",
     "EstimatorMemory",
     "ObservationNormalization",
     "OptimalResistanceTable",
     "PreviewAgent",
     "PreviewObservation",
     "RLPolicy",
+    "SeaStateEstimator",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
     "WaveByWaveAgent",

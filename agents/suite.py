@@ -37,7 +37,7 @@ from .baselines import (
 )
 from .preview import PreviewAgent
 from .tuning import TUNING_DURATION, TunedFactory
-from .wave_by_wave import WaveByWaveFactory
+from .wave_by_wave import EstimatedWaveByWaveAgent, WaveByWaveFactory, WaveByWaveTable
 
 __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
@@ -48,6 +48,7 @@ __all__ = [
     "SWITCHING_FIXED",
     "SWITCHING_TUNED",
     "SWITCHING_TUNING_SEEDS",
+    "WAVE_BY_WAVE_ESTIMATED",
     "SwitchingFactory",
     "default_controllers",
     "preview_name",
@@ -68,6 +69,10 @@ FIXED_SWITCHING_RESISTANCES = (2.4, 5.6)
 SWITCHING_FIXED = "switching-fixed"
 #: Name of the switching heuristic tuned per sea state (:class:`SwitchingFactory`).
 SWITCHING_TUNED = "switching-tuned"
+#: Name of the blind wave-by-wave law: the sea state estimated from the observed
+#: elevation, the law from the shipped wave-by-wave table
+#: (:class:`~agents.wave_by_wave.EstimatedWaveByWaveAgent`).
+WAVE_BY_WAVE_ESTIMATED = "wave-by-wave-estimated"
 
 
 #: Name of the clairvoyant preview reference with :data:`PREVIEW_SETTINGS` among the
@@ -226,6 +231,13 @@ def default_controllers(
         tuned per sea state on training seeds
         (:class:`~agents.wave_by_wave.WaveByWaveFactory`); it observes the heave
         position besides the env config's observations.
+    ``"wave-by-wave-estimated"`` (blind, tuned per scatter)
+        :class:`~agents.wave_by_wave.EstimatedWaveByWaveAgent`: Hs and Tp estimated from
+        the observed elevation as ``"estimated-sea-state"`` does, then the same phase
+        law with ``(R0, k, phi)`` from the shipped wave-by-wave table (tuned once over
+        the sweep grid) and ``omega_p = 2 pi / Tp`` of the estimate; it observes the
+        elevation, heave position and velocity besides the env config's observations.
+        The hand-made law a blind learned controller has to beat.
 
     Parameters
     ----------
@@ -308,6 +320,14 @@ def default_controllers(
             cfg = cfg.replace(observations=(*cfg.observations, "position"))
         return wave_by_wave_factory(cfg)
 
+    wave_by_wave_table = WaveByWaveTable.default() if baselines else None
+
+    def wave_by_wave_estimated(cfg: EnvConfig) -> Predictor:
+        missing = [n for n in EstimatedWaveByWaveAgent.reads if n not in cfg.observations]
+        if missing:
+            cfg = cfg.replace(observations=(*cfg.observations, *missing))
+        return EstimatedWaveByWaveAgent(cfg, table=wave_by_wave_table)
+
     def sea_state_table(cfg: EnvConfig) -> Predictor:
         return SeaStateOracleAgent(cfg, table=table)
 
@@ -335,6 +355,13 @@ def default_controllers(
                 wave_by_wave, "told-sea-state", "per-sea-state",
                 "R = R0 exp(k sin(2 theta + phi)) of the buoy's phase at the sea's peak "
                 "frequency (told Tp); R0, k and phi tuned for each sea state on training seeds",
+            ),
+            WAVE_BY_WAVE_ESTIMATED: LabelledController(
+                wave_by_wave_estimated, "blind", "per-scatter",
+                "estimates Hs and Tp from the observed elevation, then R = R0 exp(k sin(2 "
+                "theta + phi)) of the buoy's phase at the estimated peak frequency, with R0, "
+                "k and phi from the wave-by-wave table for the estimate (tuned once over the "
+                "sweep grid)",
             ),
         }  # fmt: skip
     if preview is not None:

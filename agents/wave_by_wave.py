@@ -28,17 +28,19 @@ up for the control interval's delay.
 Nelder-Mead on the mean load power of full episodes, :class:`WaveByWaveFactory` does it
 once per env config for the benchmark, :func:`tune_wave_by_wave_table` tunes a grid of
 sea states into a netCDF table (:class:`WaveByWaveTable`, shipped as
-``wec_gym/data/wave_by_wave_pierson-moskowitz.nc``), and :class:`WaveByWaveTableAgent`,
-told the sea state, acts on the table for any sea state. ``wec-gym wave-by-wave-table
---output table.nc`` writes a table. The table itself lives in :mod:`agents.tables`; it
-is re-exported here for one release.
+``wec_gym/data/wave_by_wave_pierson-moskowitz.nc``), :class:`WaveByWaveTableAgent`,
+told the sea state, acts on the table for any sea state, and
+:class:`EstimatedWaveByWaveAgent`, told nothing, acts on the table for the sea state it
+estimates from the observed elevation (the blind track's hand-made law).
+``wec-gym wave-by-wave-table --output table.nc`` writes a table. The table itself lives
+in :mod:`agents.tables`; it is re-exported here for one release.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,6 +58,7 @@ from .base import (
     observed_sea_state,
     require_env_config,
 )
+from .baselines import SeaStateEstimator
 from .tables import DEFAULT_WAVE_BY_WAVE_TABLE, WaveByWaveTable, normalised_law
 from .tuning import TUNING_DURATION, TunedFactory
 
@@ -64,6 +67,8 @@ __all__ = [
     "MAX_PHASE_GAIN",
     "WAVE_BY_WAVE_TUNING_DURATION",
     "WAVE_BY_WAVE_TUNING_SEEDS",
+    "EstimatedLawMemory",
+    "EstimatedWaveByWaveAgent",
     "WaveByWaveAgent",
     "WaveByWaveFactory",
     "WaveByWaveTable",
@@ -363,7 +368,24 @@ class WaveByWaveFactory(TunedFactory[tuple[float, float, float], WaveByWaveAgent
         return WaveByWaveAgent(*parameters, env_config)
 
 
-# ---------------------------------------------------------------------------- the table agent
+# ---------------------------------------------------------------------------- the table agents
+def _table_law(
+    table: WaveByWaveTable,
+    resistance_range: tuple[float, float],
+    Hs: float,
+    Tp: float,
+    source: str,
+) -> tuple[float, float, float, float]:
+    """``(R0 [ohm], k [-], phi [rad], omega_p [rad/s])`` of the table for (Hs [m], Tp [s]).
+
+    ``R0`` is held inside ``resistance_range``; ``omega_p = 2 pi / Tp``.
+    """
+    r0, k, phi = table.parameters(Hs, Tp)
+    r_min, r_max = resistance_range
+    omega = _frequency(f"Tp of {source} (as 2 pi / Tp)", 2.0 * math.pi / Tp)
+    return min(max(r0, r_min), r_max), k, phi, omega
+
+
 class WaveByWaveTableAgent(BatchPredictor[None]):
     """Told the episode's sea state, runs the phase law tuned for it in a table.
 
@@ -402,12 +424,9 @@ class WaveByWaveTableAgent(BatchPredictor[None]):
         """
         key = (float(Hs), float(Tp))
         if key not in self._cache:
-            r0, k, phi = self.table.parameters(*key)
-            r_min, r_max = self._law.resistance_range
-            omega = _frequency(
-                "Tp of the observed sea state (as 2 pi / Tp)", 2.0 * math.pi / key[1]
+            self._cache[key] = _table_law(
+                self.table, self._law.resistance_range, *key, "the observed sea state"
             )
-            self._cache[key] = (min(max(r0, r_min), r_max), k, phi, omega)
         return self._cache[key]
 
     def initial_memory(self) -> None:
@@ -420,3 +439,158 @@ class WaveByWaveTableAgent(BatchPredictor[None]):
         r0, k, phi, omega = self.law(hs, tp)
         r = self._law.resistance(observation, omega, r0, k, phi)
         return checked_action("resistance", r, self._law.resistance_range), None
+
+
+class EstimatedLawMemory(NamedTuple):
+    """What :class:`EstimatedWaveByWaveAgent` remembers of one env's episode.
+
+    Attributes
+    ----------
+    record : tuple of float
+        The elevation samples of the sliding window, oldest first [m].
+    steps : int
+        Observations seen in the episode.
+    law : (float, float, float, float) or None
+        The law in force, ``(R0 [ohm], k [-], phi [rad], omega_p [rad/s])``, from the
+        newest estimate; ``None`` before the first estimate.
+    estimates : tuple of (float, float)
+        Every estimate ``(Hs [m], Tp [s])`` of the episode, in order.
+    """
+
+    record: tuple[float, ...]
+    steps: int
+    law: tuple[float, float, float, float] | None
+    estimates: tuple[tuple[float, float], ...]
+
+
+class EstimatedWaveByWaveAgent(BatchPredictor[EstimatedLawMemory]):
+    """Estimates Hs and Tp from the observed elevation, then runs the table's phase law.
+
+    The wave-by-wave law that a deployment could run with its own sensors only (the
+    blind track): the sea state is estimated causally from the newest elevation sample
+    of each observation, exactly as :class:`~agents.baselines.EstimatedSeaStateAgent`
+    does it (the same :class:`~agents.baselines.SeaStateEstimator` with the same
+    defaults: a sliding window of ``window`` seconds, the first estimate once
+    ``min_window`` seconds are in, one every ``update_every`` seconds), and each
+    estimate ``(Hs_e, Tp_e)`` sets the law
+
+    .. math::
+
+        R = R_0 \\exp\\bigl(k \\sin(2 \\theta + \\varphi)\\bigr), \\qquad
+        \\theta = \\operatorname{atan2}(-v / \\omega_p,\\, z), \\qquad
+        \\omega_p = 2 \\pi / T_{p,e},
+
+    with ``(R0, k, phi) = table.parameters(Hs_e, Tp_e)`` (``R0`` held inside the env's
+    resistance range, as in :class:`WaveByWaveTableAgent`), until the next estimate.
+    Between estimates every decision is that of a :class:`WaveByWaveAgent` with those
+    parameters. The agent never reads the true sea state: neither its env config's
+    ``sea_state`` nor an appended :class:`~wec_gym.envs.SeaStateObservation`
+    (``observes_sea_state`` is ``False``).
+
+    Before the first estimate (the first due update once ``min_window`` seconds are in,
+    at 120 s of every episode with the defaults, and for as long as the record has no
+    variance) it holds the constant ``initial_resistance``, as
+    :class:`~agents.baselines.EstimatedSeaStateAgent` holds its own; an update that
+    gives no estimate keeps the law in force. The estimates of
+    an episode and the law in force are in its memory (:class:`EstimatedLawMemory`, the
+    ``state`` that ``predict`` returns).
+
+    Parameters
+    ----------
+    env_config : EnvConfig, optional
+        The env; it must observe ``"eta"``, ``"position"`` and ``"velocity"``. Its
+        ``ctrl_dt`` is the spacing of the elevation samples [s]. Default
+        ``EnvConfig()`` (which observes no position: pass one that does).
+    table : WaveByWaveTable, optional
+        Tuned laws over a grid of sea states; default the shipped table
+        (:meth:`WaveByWaveTable.default`, tuned at ``ctrl_dt`` 0.25 s).
+    window : float
+        Length of the estimator's sliding window [s].
+    min_window : float
+        Record length needed before the first estimate [s], at most ``window``.
+    update_every : float
+        Time between estimates [s].
+    spectrum : str
+        Assumed spectrum shape of the site (for ``Tp`` from the energy period).
+    initial_resistance : float, optional
+        Resistance held before the first estimate [ohm]; default the geometric mean of
+        the table's ``R0`` over its grid (clipped to the env's range).
+
+    Raises
+    ------
+    ValueError
+        If ``env_config`` does not observe all of ``"eta"``, ``"position"`` and
+        ``"velocity"`` (the message names the missing ones), or a setting is out of
+        range.
+    TypeError
+        If ``table`` is not a :class:`WaveByWaveTable`.
+    """
+
+    #: The signals the agent reads from each observation.
+    reads = ("eta", "position", "velocity")
+
+    def __init__(
+        self,
+        env_config: EnvConfig | None = None,
+        table: WaveByWaveTable | None = None,
+        window: float = 600.0,
+        min_window: float = 120.0,
+        update_every: float = 30.0,
+        spectrum: str = "pierson-moskowitz",
+        initial_resistance: float | None = None,
+    ) -> None:
+        owner = "EstimatedWaveByWaveAgent"
+        self.env_config = cfg = require_env_config(env_config, owner)
+        missing = [name for name in self.reads if name not in cfg.observations]
+        if missing:
+            raise ValueError(
+                f"{owner} reads {', '.join(map(repr, self.reads))} from the observation, but "
+                f"env_config.observations is {cfg.observations}, which lacks "
+                f"{', '.join(map(repr, missing))}; add {'it' if len(missing) == 1 else 'them'} "
+                "to the observations"
+            )
+        if table is not None and not isinstance(table, WaveByWaveTable):
+            raise TypeError(f"table must be a WaveByWaveTable or None; got {type(table).__name__}")
+        self.table = WaveByWaveTable.default() if table is None else table
+        self.estimator = SeaStateEstimator(
+            cfg, window, min_window, update_every, spectrum, owner=owner
+        )
+        self._law = _PhaseLaw(cfg, owner)
+        self.resistance_range = cfg.resistance_range
+        if initial_resistance is None:
+            middle = float(np.exp(np.log(self.table.dataset["R0"].values).mean()))
+            r_min, r_max = self.resistance_range
+            self.initial_resistance = min(max(middle, r_min), r_max)
+        else:
+            checked_action("initial_resistance", initial_resistance, self.resistance_range)
+            self.initial_resistance = float(initial_resistance)
+
+    def law(self, Hs: float, Tp: float) -> tuple[float, float, float, float]:
+        """``(R0 [ohm], k [-], phi [rad], omega_p [rad/s])`` for an estimate (Hs [m], Tp [s]).
+
+        ``R0`` is held inside the env's resistance range; ``omega_p = 2 pi / Tp``.
+        """
+        return _table_law(
+            self.table, self.resistance_range, float(Hs), float(Tp), "the estimated sea state"
+        )
+
+    def initial_memory(self) -> EstimatedLawMemory:
+        """An empty record and no law yet."""
+        return EstimatedLawMemory((), 0, None, ())
+
+    def act(
+        self, observation: NDArray[np.float64], memory: EstimatedLawMemory
+    ) -> tuple[float, EstimatedLawMemory]:
+        """Append the elevation sample, re-estimate when due, act on the law in force."""
+        record, steps, estimate = self.estimator.observe(observation, memory.record, memory.steps)
+        law, estimates = memory.law, memory.estimates
+        if estimate is not None:
+            estimates = (*estimates, estimate)
+            law = self.law(*estimate)
+        if law is None:
+            r = self.initial_resistance
+        else:
+            r0, k, phi, omega = law
+            r = self._law.resistance(observation, omega, r0, k, phi)
+        action = checked_action("resistance", r, self.resistance_range)
+        return action, EstimatedLawMemory(record, steps, law, estimates)

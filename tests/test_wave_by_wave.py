@@ -9,6 +9,7 @@ import xarray as xr
 
 from agents.wave_by_wave import (
     MAX_PHASE_GAIN,
+    EstimatedWaveByWaveAgent,
     WaveByWaveAgent,
     WaveByWaveFactory,
     WaveByWaveTable,
@@ -249,3 +250,17 @@ def test_regular_sea_table_agent_uses_its_omega():
     regular = SHORT.replace(sea_state=RegularSea(amplitude=0.4, omega=0.8))
     agent = WaveByWaveTableAgent(regular, _table())
     assert agent.law(0.8, 2 * math.pi / 0.8)[3] == pytest.approx(0.8)
+
+
+def test_the_told_and_the_blind_table_agents_look_the_law_up_alike():
+    """WaveByWaveTableAgent (told Hs and Tp) and EstimatedWaveByWaveAgent (estimating
+    them) turn a sea state into the same law: R0 held in the range, omega_p = 2 pi / Tp."""
+    cfg = SHORT.replace(observations=("eta", "position", "velocity"))
+    table = _table(hs=(0.5, 1.0, 2.0), tp=(6.0, 8.0))
+    told, blind = WaveByWaveTableAgent(cfg, table), EstimatedWaveByWaveAgent(cfg, table)
+    for hs, tp in [(0.5, 6.0), (1.5, 7.5), (0.1, 20.0), (3.0, 4.0)]:
+        assert blind.law(hs, tp) == told.law(hs, tp)
+        assert blind.law(hs, tp)[3] == 2 * math.pi / tp
+    narrow = cfg.replace(resistance_range=(2.5, 6.5))
+    assert EstimatedWaveByWaveAgent(narrow, table).law(0.5, 6.0)[0] == 2.5  # R0 2 ohm, held
+    assert EstimatedWaveByWaveAgent(narrow, table).law(2.0, 8.0)[0] == 6.5  # R0 7 ohm, held
