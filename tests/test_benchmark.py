@@ -86,7 +86,7 @@ def test_standard_suites_are_complete_and_held_out():
 # ---------------------------------------------------------------------------- rows
 def test_every_controller_has_a_row_and_the_oracle_ratio_is_exactly_one(result):
     names = [*REFERENCES, "constant-default", "sea-state-table", "estimated-sea-state"]
-    names += ["switching-fixed", "wave-by-wave", "recorder"]
+    names += ["switching-fixed", "wave-by-wave", "wave-by-wave-estimated", "recorder"]
     assert result.controller_names == names
     assert len(result.rows) == len(TINY.sea_states) * len(names)
     for sea in result.sea_state_names:

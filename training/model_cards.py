@@ -138,12 +138,18 @@ def model_card(
         f"{config.get('git_commit', '?')}",
     ]
     if curve:
-        best = max(curve, key=lambda row: row["mean_load_power"])
+        best = max(curve, key=lambda row: row.get("validation_ratio", row["mean_load_power"]))
         lines += [
             f"- training wall time: {curve[-1]['wall_time']:.0f} s",
             f"- checkpoint: the best of {len(curve)} held-out evaluations on wave seeds "
             f"{', '.join(str(s) for s in config.get('eval_seeds', []))} (mean load power "
-            f"{best['mean_load_power']:.1f} W at {best['timesteps']:.0f} env steps)",
+            f"{best['mean_load_power']:.1f} W"
+            + (
+                f", {best['validation_ratio']:.4f} times the optimal-load table's constant"
+                if "validation_ratio" in best
+                else ""
+            )
+            + f" at {best['timesteps']:.0f} env steps)",
         ]
     settings = {k: v for k, v in hp.items() if k not in ("policy", "n_envs")}
     lines += [

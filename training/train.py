@@ -35,7 +35,6 @@ import yaml
 
 import wec_gym
 from wec_gym.envs import VALIDATED_SIM_DT, EnvConfig
-from wec_gym.evaluation import evaluate
 
 __all__ = [
     "ALGORITHMS",
@@ -158,7 +157,8 @@ def _make_callback(
 
         def __init__(self) -> None:
             super().__init__()
-            self.best = max((row["mean_load_power"] for row in curve), default=-math.inf)
+            self.best = max((_selection_score(row) for row in curve), default=-math.inf)
+            self.validation: Any = None
             self.last_eval = curve[-1]["timesteps"] if curve else 0
             self.last_checkpoint = self.last_eval
             self.start = time.perf_counter()
@@ -198,31 +198,47 @@ def _evaluate_and_keep(
         normalization=ObservationNormalization.from_vec_normalize(normaliser)
         if normaliser is not None else None,
     )  # fmt: skip
-    result = evaluate(policy, env_config, eval_seeds)
-    power = float(result.mean_load_power.mean())
+    if callback.validation is None:
+        from .validation import ValidationSet
+
+        callback.validation = ValidationSet.for_training(env_config, eval_seeds)
+    powers, ratios = callback.validation.score(policy)
+    power = float(powers.mean())
     row = {
         "timesteps": float(model.num_timesteps),
         "mean_load_power": power,
-        "std_load_power": float(result.mean_load_power.std()),
+        "std_load_power": float(powers.std()),
         "wall_time": time.perf_counter() - callback.start,
+        "validation_ratio": float(ratios.mean()),
     }
     curve.append(row)
     _write_curve(run_dir, curve)
-    if power > callback.best:
-        callback.best = power
+    if _selection_score(row) > callback.best:
+        callback.best = _selection_score(row)
         model.save(run_dir / "best_model.zip")
         if normaliser is not None:
             normaliser.save(run_dir / "best_vecnormalize.pkl")
     if callback.logger is not None:
         callback.logger.record("eval/mean_load_power_W", power)
+        callback.logger.record("eval/validation_ratio", row["validation_ratio"])
+
+
+def _selection_score(row: dict[str, float]) -> float:
+    """What the best checkpoint maximises: the mean validation ratio (the mean load power
+    in curves written before the ratio was recorded)."""
+    return float(row.get("validation_ratio", row["mean_load_power"]))
 
 
 def _write_curve(run_dir: Path, curve: list[dict[str, float]]) -> None:
     path = run_dir / "learning_curve.csv"
     with path.open("w", newline="") as f:
         writer = csv.DictWriter(
-            f, fieldnames=["timesteps", "mean_load_power", "std_load_power", "wall_time"]
-        )
+            f,
+            fieldnames=[
+                "timesteps", "mean_load_power", "std_load_power", "wall_time", "validation_ratio"
+            ],
+            restval="",
+        )  # fmt: skip
         writer.writeheader()
         writer.writerows(curve)
 
@@ -310,7 +326,10 @@ def train(
     seed : int
         Seed of the algorithm and of the training envs' wave streams.
     eval_seeds : sequence of int
-        Wave seeds of the held-out evaluations.
+        Wave seeds of the held-out evaluations (:class:`training.validation.ValidationSet`:
+        all of them on a single sea state; on a scatter, one episode per sea state with
+        these seeds in turn). The best checkpoint is the one with the best mean ratio
+        to the optimal-load table's constant resistance on the same waves.
     eval_freq, checkpoint_freq : int
         Env steps between evaluations and between checkpoints.
     resume : bool
