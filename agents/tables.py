@@ -13,7 +13,9 @@ and :class:`WaveByWaveTable` the tuned wave-by-wave laws ``(R0, k, phi)``
 
 from __future__ import annotations
 
+import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -195,6 +197,32 @@ class WaveByWaveTable:
         path = resources.files("wec_gym") / "data" / DEFAULT_WAVE_BY_WAVE_TABLE
         with resources.as_file(path) as p:
             return cls.from_netcdf(p)
+
+    @property
+    def ctrl_dt(self) -> float | None:
+        """The control interval the laws were tuned for [s], from the settings the
+        generator recorded (None for a table without them)."""
+        try:
+            settings = json.loads(self.dataset.attrs["settings"])
+            return float(settings["env_config"]["ctrl_dt"])
+        except (KeyError, TypeError, ValueError):
+            return None
+
+    def warn_unless_tuned_for(self, ctrl_dt: float, owner: str) -> None:
+        """Warn when the laws were tuned for another control interval than ``ctrl_dt``.
+
+        The tuned phase offset makes up in part for the delay of one control interval,
+        so a law tuned at one interval is not the tuned law at another.
+        """
+        tuned = self.ctrl_dt
+        if tuned is not None and not math.isclose(tuned, ctrl_dt, rel_tol=1e-9):
+            warnings.warn(
+                f"{owner}: the wave-by-wave table was tuned at ctrl_dt {tuned:g} s and is "
+                f"used at ctrl_dt {ctrl_dt:g} s; tune one for {ctrl_dt:g} s with "
+                f"wec-gym wave-by-wave-table --ctrl-dt {ctrl_dt:g}",
+                UserWarning,
+                stacklevel=3,
+            )
 
     def parameters(self, Hs: float, Tp: float) -> tuple[float, float, float]:
         """``(R0 [ohm], k [-], phi [rad])`` for a sea state (Hs [m], Tp [s]).

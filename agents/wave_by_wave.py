@@ -414,6 +414,7 @@ class WaveByWaveTableAgent(BatchPredictor[None]):
         if table is not None and not isinstance(table, WaveByWaveTable):
             raise TypeError(f"table must be a WaveByWaveTable or None; got {type(table).__name__}")
         self.table = WaveByWaveTable.default() if table is None else table
+        self.table.warn_unless_tuned_for(cfg.ctrl_dt, "WaveByWaveTableAgent")
         self._size = cfg.observation_layout.size + 2
         self._cache: dict[tuple[float, float], tuple[float, float, float, float]] = {}
 
@@ -552,6 +553,7 @@ class EstimatedWaveByWaveAgent(BatchPredictor[EstimatedLawMemory]):
         if table is not None and not isinstance(table, WaveByWaveTable):
             raise TypeError(f"table must be a WaveByWaveTable or None; got {type(table).__name__}")
         self.table = WaveByWaveTable.default() if table is None else table
+        self.table.warn_unless_tuned_for(cfg.ctrl_dt, owner)
         self.estimator = SeaStateEstimator(
             cfg, window, min_window, update_every, spectrum, owner=owner
         )

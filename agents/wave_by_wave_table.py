@@ -18,6 +18,7 @@ from typing import Any
 
 import xarray as xr
 
+from wec_gym.benchmark import CONTROL_INTERVAL
 from wec_gym.envs import EnvConfig, SeaState
 from wec_gym.physics.checks import require_count, require_real, require_seeds
 from wec_gym.physics.netcdf import write_netcdf_atomically
@@ -224,6 +225,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--spectrum", default="pierson-moskowitz", help="spectrum shape")
     parser.add_argument("--max-evaluations", type=int, default=100,
                         help="most law evaluations of each Nelder-Mead search")  # fmt: skip
+    parser.add_argument("--ctrl-dt", type=float, default=CONTROL_INTERVAL,
+                        help="control interval the laws are tuned for [s] (the benchmark's)")  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -245,7 +248,8 @@ def run(args: argparse.Namespace, command: str) -> int:
     ds = tune_wave_by_wave_table(
         args.Hs, args.Tp, args.seeds, args.duration, args.output,
         spectrum=args.spectrum, max_evaluations=args.max_evaluations,
-        progress=not args.no_progress, command=command,
+        env_config=EnvConfig(ctrl_dt=args.ctrl_dt), progress=not args.no_progress,
+        command=command,
     )  # fmt: skip
     gain = ds["P_law"] / ds["P_constant"] - 1.0
     print(

@@ -264,3 +264,27 @@ def test_the_told_and_the_blind_table_agents_look_the_law_up_alike():
     narrow = cfg.replace(resistance_range=(2.5, 6.5))
     assert EstimatedWaveByWaveAgent(narrow, table).law(0.5, 6.0)[0] == 2.5  # R0 2 ohm, held
     assert EstimatedWaveByWaveAgent(narrow, table).law(2.0, 8.0)[0] == 6.5  # R0 7 ohm, held
+
+
+def test_a_table_tuned_at_another_control_interval_is_flagged():
+    """The laws' phase offsets are tuned for one control interval: using them at another
+    warns, naming both intervals and the command that tunes a table for the new one."""
+    import warnings
+
+    from agents.tables import WaveByWaveTable
+
+    default = WaveByWaveTable.default()
+    settings = json.loads(default.dataset.attrs["settings"])
+    settings["env_config"]["ctrl_dt"] = 0.5
+    dataset = default.dataset.copy()
+    dataset.attrs = {**default.dataset.attrs, "settings": json.dumps(settings)}
+    table = WaveByWaveTable(dataset)
+    assert table.ctrl_dt == 0.5
+    observe = ("eta", "position", "velocity")
+    with pytest.warns(UserWarning, match=r"tuned at ctrl_dt 0\.5 s and is used at ctrl_dt 0\.25"):
+        WaveByWaveTableAgent(EnvConfig(ctrl_dt=0.25, observations=observe), table)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        WaveByWaveTableAgent(EnvConfig(ctrl_dt=0.5, observations=observe), table)
+    dataset.attrs = {}
+    assert WaveByWaveTable(dataset).ctrl_dt is None  # a table without settings: no check
