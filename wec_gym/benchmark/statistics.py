@@ -57,7 +57,10 @@ and 97.5 % percentiles, linearly interpolated). The IQM is the mean of the middl
 of all ``n_runs * n_sea_states`` scores pooled, ``floor(n / 4)`` cut at each end
 (:func:`scipy.stats.trim_mean` with 0.25); the mean is the mean over sea states of the
 mean over runs. Two configurations are resampled independently of each other (their
-training runs are not paired, and may differ in number).
+training runs are not paired, and may differ in number). A controller with no training
+seed (a hand-made law, tuned the same way whatever the seed of a learning run) is one
+run that no replicate changes: ``compare(x, law, y_fixed=True)`` takes it as Y, and the
+intervals then reflect X's training seeds alone.
 
 These are the definitions of the ``rliable`` library, which is not used: its resampling
 draws from NumPy's global random state whatever ``random_state`` it is given, so a
@@ -105,6 +108,7 @@ __all__ = [
     "aggregate_scores",
     "best_configuration",
     "compare",
+    "interquartile_mean",
     "interval_figure",
     "normalised_score",
     "probability_of_improvement",
@@ -269,6 +273,17 @@ def _score_matrix(name: str, scores: ArrayLike) -> NDArray[np.float64]:
     return array
 
 
+def _fixed_run(name: str, scores: ArrayLike) -> NDArray[np.float64]:
+    """Scores of shape ``(1, n_sea_states)``: one run that every replicate keeps."""
+    array = _finite_array(name, scores)
+    if array.ndim != 2 or array.shape[0] != 1 or array.shape[1] < 1:
+        raise ValueError(
+            f"{name} must have shape (1, n_sea_states) with n_sea_states >= 1 (one run, "
+            f"held fixed); got shape {array.shape}"
+        )
+    return array
+
+
 def _confidence(confidence: Any) -> float:
     value = require_number("confidence", confidence)
     if not 0.0 < value < 1.0:
@@ -424,6 +439,33 @@ def run_scores_from_result(
     return run_scores(ratio, ceiling)
 
 
+def interquartile_mean(scores: ArrayLike) -> float:
+    """IQM of run scores, runs and sea states pooled: the point estimate of the intervals.
+
+    Parameters
+    ----------
+    scores : array_like, shape (n_runs, n_sea_states)
+        Normalised run scores [-]; one run is enough (there is no interval here).
+
+    Returns
+    -------
+    float
+        The mean of the middle half of the ``n_runs * n_sea_states`` scores,
+        ``floor(n / 4)`` cut at each end [-], as :func:`aggregate_scores` estimates it.
+
+    Raises
+    ------
+    ValueError
+        Scores that are not a non-empty 2-D array of finite numbers.
+    """
+    array = _finite_array("scores", scores)
+    if array.ndim != 2 or 0 in array.shape:
+        raise ValueError(
+            f"scores must have shape (n_runs, n_sea_states), neither 0; got shape {array.shape}"
+        )
+    return float(_iqm(array))
+
+
 # --------------------------------------------------------------------------- bootstrap
 def _iqm(scores: NDArray[np.float64]) -> NDArray[np.float64]:
     """IQM over the last two axes (runs and sea states pooled) of ``(..., n, m)``."""
@@ -525,10 +567,10 @@ def aggregate_scores(
 
 
 def _pair(
-    scores_x: ArrayLike, scores_y: ArrayLike
+    scores_x: ArrayLike, scores_y: ArrayLike, y_fixed: bool = False
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     x = _score_matrix("scores_x", scores_x)
-    y = _score_matrix("scores_y", scores_y)
+    y = _fixed_run("scores_y", scores_y) if y_fixed else _score_matrix("scores_y", scores_y)
     if x.shape[1] != y.shape[1]:
         raise ValueError(
             f"scores_x and scores_y must cover the same sea states (same number of "
@@ -543,6 +585,7 @@ def _compare(
     reps: Any,
     confidence: Any,
     seed: Any,
+    y_fixed: bool = False,
 ) -> Comparison:
     level = _confidence(confidence)
     count = _reps(reps, level)
@@ -550,7 +593,7 @@ def _compare(
     iqm, mean, improvement = [], [], []
     for block in _blocks(count, max(x.size, y.size)):
         rx = _resample(x, block, rng)
-        ry = _resample(y, block, rng)
+        ry = np.broadcast_to(y, (block, *y.shape)) if y_fixed else _resample(y, block, rng)
         iqm.append(_iqm(rx) - _iqm(ry))
         mean.append(_mean(rx) - _mean(ry))
         improvement.append(_improvement(rx, ry))
@@ -568,6 +611,7 @@ def probability_of_improvement(
     reps: int = 2000,
     confidence: float = 0.95,
     seed: Any = 0,
+    y_fixed: bool = False,
 ) -> Interval:
     """Probability that a run of X scores above a run of Y on the same sea state.
 
@@ -592,6 +636,9 @@ def probability_of_improvement(
         Nominal coverage of the interval, in (0, 1) [-].
     seed : int, numpy.random.Generator or None
         Seed of the resampling.
+    y_fixed : bool
+        Y is one run with no training seed (a hand-made law): ``scores_y`` has shape
+        ``(1, n_sea_states)`` and every replicate keeps it as it is.
 
     Returns
     -------
@@ -603,11 +650,12 @@ def probability_of_improvement(
     Raises
     ------
     ValueError
-        Either score matrix of the wrong shape, with fewer than 2 runs or not finite;
-        different numbers of sea states; ``reps`` or ``confidence`` out of range.
+        Either score matrix of the wrong shape, with fewer than 2 runs (Y: other than
+        exactly 1 with ``y_fixed``) or not finite; different numbers of sea states;
+        ``reps`` or ``confidence`` out of range.
     """
-    x, y = _pair(scores_x, scores_y)
-    return _compare(x, y, reps, confidence, seed).improvement
+    x, y = _pair(scores_x, scores_y, y_fixed)
+    return _compare(x, y, reps, confidence, seed, y_fixed).improvement
 
 
 def compare(
@@ -617,19 +665,24 @@ def compare(
     reps: int = 2000,
     confidence: float = 0.95,
     seed: Any = 0,
+    y_fixed: bool = False,
 ) -> Comparison:
     """X against Y: IQM and mean differences and ``P(X > Y)``, with the verdicts.
 
     Parameters
     ----------
     scores_x, scores_y : array_like, shapes (n_x, n_sea_states) and (n_y, n_sea_states)
-        Run scores of the two configurations [-], at least 2 runs each.
+        Run scores of the two configurations [-], at least 2 runs each (Y one run with
+        ``y_fixed``).
     reps : int
         Bootstrap replicates, at least ``2 / (1 - confidence)``.
     confidence : float
         Nominal coverage of the intervals, in (0, 1) [-].
     seed : int, numpy.random.Generator or None
         Seed of the resampling.
+    y_fixed : bool
+        Y is one run with no training seed (a hand-made law), held fixed in every
+        replicate: the intervals then come from X's training seeds alone.
 
     Returns
     -------
@@ -644,8 +697,8 @@ def compare(
     ValueError
         As :func:`probability_of_improvement`.
     """
-    x, y = _pair(scores_x, scores_y)
-    return _compare(x, y, reps, confidence, seed)
+    x, y = _pair(scores_x, scores_y, y_fixed)
+    return _compare(x, y, reps, confidence, seed, y_fixed)
 
 
 def best_configuration(aggregates: Mapping[str, Aggregate]) -> str | None:
