@@ -240,7 +240,7 @@ def test_a_real_results_file_validates_and_a_broken_one_does_not(library_report)
         "ratio as text": lambda d: d["rows"][0]["summary"].update(ratio_to_oracle="1.0"),
         "negative interval": lambda d: d["suite"].update(ctrl_dt=-0.5),
         "unknown top-level key": lambda d: d.update(extra=1),
-        "other version": lambda d: d.update(schema_version=2),
+        "other version": lambda d: d.update(schema_version=benchmark.RESULTS_SCHEMA_VERSION + 1),
     }
     for what, change in breakages.items():
         assert not validator.is_valid(_broken(data, change)), what

@@ -35,6 +35,14 @@ closes (:meth:`BenchmarkResult.gap_closed`). On regular waves the report adds th
 frequency-domain yardstick of the buoy: the mechanical power of the best passive linear
 damper and of complex-conjugate control (:func:`wec_gym.physics.regular_wave_bounds`).
 
+A learned configuration trained with several training seeds is one row per seed,
+grouped by ``run_benchmark(..., configurations={name: [rows]})``; with a ceiling, the
+result scores each configuration over its training seeds
+(:meth:`BenchmarkResult.training_seed_statistics`: normalised scores per training seed
+and sea state, IQM and mean with stratified-bootstrap intervals, the probability of
+improvement over a hand-made law, :data:`DEFAULT_LAW` by default), following
+:mod:`~wec_gym.benchmark.statistics`.
+
 :func:`write_report` writes the result as Markdown (tables and a summary written from
 the numbers, grouped by track), JSON (its JSON Schema, draft 2020-12, is
 :func:`results_schema`), CSV and PNG figures. This module imports neither torch nor
@@ -44,8 +52,10 @@ controllers of :mod:`agents`, which sit above it.
 The package holds one job per module: :mod:`~wec_gym.benchmark.suites` (sea states,
 seeds, episode settings), :mod:`~wec_gym.benchmark.references` (the oracle, the tuned
 constant, the yardstick), :mod:`~wec_gym.benchmark.runner` (the run),
-:mod:`~wec_gym.benchmark.results` (rows, traces, table, JSON, CSV) and
-:mod:`~wec_gym.benchmark.report` (Markdown; the figures are in :mod:`wec_gym.plotting`).
+:mod:`~wec_gym.benchmark.results` (rows, traces, configurations, table, JSON, CSV),
+:mod:`~wec_gym.benchmark.statistics` (scores over training seeds, intervals, verdicts)
+and :mod:`~wec_gym.benchmark.report` (Markdown; the figures are in
+:mod:`wec_gym.plotting`, the intervals' in :mod:`~wec_gym.benchmark.statistics`).
 ``run`` is the former name of :func:`run_benchmark`, kept for one release.
 """
 
@@ -59,14 +69,21 @@ from .references import (
     reference_loads,
     yardstick,
 )
-from .report import write_report
+from .report import INTERVAL_FIGURE, write_report
 from .results import (
+    DEFAULT_LAW,
     RESULTS_SCHEMA_VERSION,
+    STATISTICS_CONFIDENCE,
+    STATISTICS_REPS,
+    STATISTICS_SEED,
     TRACKS,
     TUNINGS,
     BenchmarkResult,
     BenchmarkRow,
+    ConfigurationStatistics,
     Trace,
+    TrainingSeedStatistics,
+    check_configurations,
     results_schema,
 )
 from .runner import (
@@ -94,12 +111,17 @@ run = run_benchmark
 
 __all__ = [
     "CONTROL_INTERVAL",
+    "DEFAULT_LAW",
     "FULL",
+    "INTERVAL_FIGURE",
     "ORACLE",
     "QUICK",
     "REFERENCES",
     "REFERENCE_LABELS",
     "RESULTS_SCHEMA_VERSION",
+    "STATISTICS_CONFIDENCE",
+    "STATISTICS_REPS",
+    "STATISTICS_SEED",
     "SUITES",
     "TRACE_START",
     "TRACE_WINDOW",
@@ -112,11 +134,14 @@ __all__ = [
     "BenchmarkSeaState",
     "BenchmarkSuite",
     "BestConstantResistance",
+    "ConfigurationStatistics",
     "ControllerEntry",
     "LabelledController",
     "ReferenceLoads",
     "Trace",
+    "TrainingSeedStatistics",
     "best_constant_resistance",
+    "check_configurations",
     "inferred_labels",
     "reference_loads",
     "resolve_suite",

@@ -4,7 +4,13 @@
 ``benchmark.md``, ``benchmark.json``, ``benchmark.csv`` and the PNG figures of
 :mod:`wec_gym.plotting`. The Markdown states the suite's control interval, lists the
 controllers by track with their tuning, and groups the rows of every table and of the
-summary by track.
+summary by track. Where the run groups rows into learned configurations (one row per
+training seed) and has a ceiling, it adds the statistics over training seeds
+(:meth:`~wec_gym.benchmark.BenchmarkResult.training_seed_statistics`): a table of the
+IQM and the mean with their intervals and the probability of improvement over the law,
+the verdicts, every run's score and ``training_seed_intervals.png``
+(:func:`~wec_gym.benchmark.statistics.interval_figure`). "Clear win" and "best" there
+are those of :mod:`wec_gym.benchmark.statistics`, decided by intervals, not by means.
 """
 
 from __future__ import annotations
@@ -17,28 +23,37 @@ import numpy as np
 
 from ..plotting import plot_benchmark_traces, plot_ratio_to_oracle
 from .references import REFERENCES, TUNED_CONSTANT, yardstick
-from .results import BenchmarkResult
+from .results import (
+    DEFAULT_LAW,
+    BenchmarkResult,
+    ConfigurationStatistics,
+    TrainingSeedStatistics,
+)
+from .statistics import Interval, interquartile_mean, interval_figure
 from .suites import BenchmarkSeaState
 
-__all__ = ["write_report"]
+__all__ = ["INTERVAL_FIGURE", "write_report"]
 
-#: Each track's heading, what it means and the phrase "best ... controller", for the report.
+#: File name of the figure of the intervals over training seeds.
+INTERVAL_FIGURE = "training_seed_intervals.png"
+
+#: Each track's heading, what it means and its controllers in words, for the report.
 _TRACK_TEXT = {
     "blind": (
         "Blind",
         "sees only its own measurements (the env's observations) while it runs",
-        "best blind controller",
+        "the blind controllers",
     ),
     "told-sea-state": (
         "Told the sea state",
         "is also given the sea state (Hs, Tp, spectrum): in its observation, or in the env "
         "config it is built for",
-        "best controller told the sea state",
+        "the controllers told the sea state",
     ),
     "clairvoyant": (
         "Clairvoyant",
         "knows what no device can: the future waves, or the evaluation episodes themselves",
-        "best clairvoyant controller (not the ceiling)",
+        "the clairvoyant controllers (not the ceiling)",
     ),
 }
 #: What each tuning label means, for the report.
@@ -95,11 +110,18 @@ def _summary_lines(result: BenchmarkResult) -> list[str]:
             result.row(sea, best).summary()["ratio_to_oracle"] > 1.0
             for sea in result.sea_state_names
         )
+        configuration = result.configuration_of(best)
+        seed_of = (
+            f" It is one training seed of {configuration}; the configuration's figures "
+            "over its training seeds are under Statistics over training seeds."
+            if configuration is not None and len(result.configurations[configuration]) > 1
+            else ""
+        )
         lines.append(
-            f"- The {_TRACK_TEXT[track][2]} by the mean ratio to the "
-            f"oracle over the {n_seas} sea states: **{best}** ({result.tuning(best)} "
+            f"- The highest mean ratio to the oracle among {_TRACK_TEXT[track][2]} over "
+            f"the {n_seas} sea states: **{best}** ({result.tuning(best)} "
             f"tuning), {ratio:.4f} ({_percent(ratio - 1.0)}); above the oracle on {beaten} of "
-            f"{n_seas} sea states."
+            f"{n_seas} sea states.{seed_of}"
         )
     if lines:
         lines.append("")
@@ -215,6 +237,122 @@ def _yardstick_lines(result: BenchmarkResult, sea: BenchmarkSeaState) -> list[st
     return lines
 
 
+def _interval_text(interval: Interval, fmt: str = "{:.3f}") -> str:
+    return f"[{fmt.format(interval.low)}, {fmt.format(interval.high)}]"
+
+
+def _verdict(stats: TrainingSeedStatistics, config: ConfigurationStatistics) -> str:
+    """The configuration against the law, in words: a clear win, a clear loss or neither."""
+    law = stats.law
+    if law is None:
+        return "no law to compare with"
+    if config.comparison is None:
+        return "not compared: 1 training seed"
+    if config.comparison.x_wins:
+        return f"clear win over {law}"
+    if config.comparison.y_wins:
+        return f"clear win of {law}"
+    return "no clear winner"
+
+
+def _statistics_lines(result: BenchmarkResult, files: dict[str, Path]) -> list[str]:
+    """The statistics over training seeds: method, table, verdicts, figure, every run."""
+    lines = ["## Statistics over training seeds", ""]
+    stats = result.training_seed_statistics()
+    if stats is None:
+        return [*lines, f"None are given: {result.statistics_unavailable()}.", ""]
+    level = f"{100 * stats.confidence:g} %"
+    law = stats.law
+    lines += [
+        "A learned configuration is trained with one or more training seeds (the seed of "
+        "the RL run, not the wave seeds), and each seed's policy is a row of the tables "
+        "below. Its normalised score on a sea state is `(r - 1) / (r_ceiling - 1)`, with `r` "
+        f"its ratio to the oracle and `r_ceiling` that of the ceiling ({result.ceiling}), "
+        "both averaged over the evaluation seeds first: 0 at the oracle, 1 at the ceiling. "
+        "Over the runs (training seeds) and the sea states: the interquartile mean (IQM, "
+        "runs and sea states pooled) and the mean (over sea states of the mean over runs), "
+        f"with {level} stratified-bootstrap intervals ({stats.reps} replicates drawing the "
+        "runs anew within each sea state)"
+        + (
+            f"; P(> {law}) is the probability that a run of the configuration scores above "
+            f"the law {law} on the same sea state, averaged over the sea states, the law "
+            "(no training seeds) held fixed"
+            if law is not None
+            else f"; no law to compare with: the run has no row {DEFAULT_LAW} and none was chosen"
+        )
+        + ". The intervals say how the figures would move with other training seeds on "
+        "these sea states and evaluation seeds, not with other waves. A **clear win** over "
+        "the law needs both the interval of the IQM difference above 0 and that of the "
+        "probability of improvement above 0.5 (a clear win of the law, both below); the "
+        "**best** configuration is the one whose IQM interval lies above every other's. "
+        "A configuration of one training seed has no interval.",
+        "",
+    ]
+    headers = ["configuration", "runs", "IQM [-]", f"IQM {level} interval", "mean [-]",
+               f"mean {level} interval"]  # fmt: skip
+    if law is not None:
+        headers += [f"P(> {law}) [-]", f"P {level} interval", f"against {law}"]
+    lines += ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    for name, config in stats.configurations.items():
+        agg = config.aggregate
+        none = "none: 1 training seed"
+        cells = [
+            name, str(config.n_runs), f"{config.iqm:.3f}",
+            none if agg is None else _interval_text(agg.iqm), f"{config.mean:.3f}",
+            none if agg is None else _interval_text(agg.mean),
+        ]  # fmt: skip
+        if law is not None:
+            comparison = config.comparison
+            cells += [
+                "-" if comparison is None else f"{comparison.improvement.estimate:.2f}",
+                "-" if comparison is None else _interval_text(comparison.improvement, "{:.2f}"),
+                _verdict(stats, config),
+            ]
+        lines.append("| " + " | ".join(cells) + " |")
+    if law is not None and stats.law_scores is not None:
+        law_scores = stats.law_scores
+        cells = [f"{law} (the law)", "no training seeds",
+                 f"{interquartile_mean(law_scores[np.newaxis]):.3f}", "-",
+                 f"{float(law_scores.mean()):.3f}", "-", "-", "-", "-"]  # fmt: skip
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", "Verdicts:", ""]
+    for name, config in stats.configurations.items():
+        comparison = config.comparison
+        if config.note is not None:
+            lines.append(
+                f"- {name}: {config.note}; its figures are those of one run, with no "
+                "interval and no verdict."
+            )
+        elif comparison is not None and law is not None:
+            lines.append(
+                f"- {name} against {law}: {_verdict(stats, config)} (IQM difference "
+                f"{comparison.iqm_difference.estimate:+.3f} "
+                f"{_interval_text(comparison.iqm_difference)}, P({name} > {law}) "
+                f"{comparison.improvement.estimate:.2f} "
+                f"{_interval_text(comparison.improvement, '{:.2f}')})."
+            )
+    lines += [f"- Best: {stats.best_note}.", ""]
+    if "interval_figure" in files:
+        lines += [f"![{level} intervals over training seeds]({files['interval_figure'].name})", ""]
+    else:
+        lines += ["No figure of intervals: no configuration has 2 training seeds or more.", ""]
+    seas = list(stats.sea_states)
+    lines += [
+        "Every run's normalised score per sea state [-]:",
+        "",
+        "| configuration | row | training seed | " + " | ".join(seas) + " |",
+        "|" + "|".join("---" for _ in range(3 + len(seas))) + "|",
+    ]
+    for name, config in stats.configurations.items():
+        for controller, seed, scores in zip(
+            config.controllers, config.training_seeds, config.scores, strict=True
+        ):
+            cells = [name, controller, "-" if seed is None else str(seed)]
+            cells += [f"{value:.3f}" for value in scores]
+            lines.append("| " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
 def _markdown_table(result: BenchmarkResult, sea: str) -> list[str]:
     columns = result.columns()
     headers = ["controller", "track", "tuning"] + [f"{h} [{u}]" for _, h, u, _ in columns]
@@ -234,13 +372,16 @@ def write_report(
 
     Files (in ``output_dir``, made if missing): ``benchmark.md`` (how the references are
     made, the control interval, the controllers by track with their tuning, the summary,
-    one table per sea state with its rows grouped by track, the figures and links to the
+    the statistics over training seeds where the run groups configurations, one table per
+    sea state with its rows grouped by track, the figures and links to the
     learning curves of trained policies), ``benchmark.json`` (:meth:`BenchmarkResult.to_json`),
     ``benchmark.csv`` (:meth:`BenchmarkResult.to_csv`), ``ratio_to_oracle.png`` (bars
     of the ratio per sea state and controller) and, when the result holds traces,
     ``time_series.png`` (resistance, velocity and load power of the best trained policy
-    and the best controller beside the oracle). The figures are drawn on their own Agg canvas: the user's
-    matplotlib backend and pyplot state are left alone.
+    and the best controller beside the oracle) and, when a learned configuration has 2
+    training seeds or more and the run has a ceiling, :data:`INTERVAL_FIGURE` (its IQM and
+    mean intervals over training seeds). The figures are drawn on their own Agg canvas:
+    the user's matplotlib backend and pyplot state are left alone.
 
     Parameters
     ----------
@@ -254,8 +395,8 @@ def write_report(
     Returns
     -------
     dict of str to Path
-        The written files by kind: ``"markdown"``, ``"json"``, ``"csv"``, ``"ratio_figure"``
-        and ``"time_series_figure"`` (when drawn).
+        The written files by kind: ``"markdown"``, ``"json"``, ``"csv"``, ``"ratio_figure"``,
+        and ``"time_series_figure"`` and ``"interval_figure"`` (when drawn).
     """
     if not isinstance(result, BenchmarkResult):
         raise TypeError(f"result must be a BenchmarkResult; got {type(result).__name__}")
@@ -273,6 +414,9 @@ def write_report(
     files["ratio_figure"] = plot_ratio_to_oracle(result, out / "ratio_to_oracle.png")
     if result.traces:
         files["time_series_figure"] = plot_benchmark_traces(result, out / "time_series.png")
+    stats = result.training_seed_statistics()
+    if stats is not None and stats.aggregates:
+        files["interval_figure"] = interval_figure(stats.aggregates, out / INTERVAL_FIGURE)
     files["markdown"] = out / "benchmark.md"
     files["markdown"].write_text(_markdown(result, out, files, reading), encoding="utf-8")
     return files
@@ -312,6 +456,7 @@ def _markdown(
         "",
         *_summary_lines(result),
         "",
+        *(_statistics_lines(result, files) if result.configurations else []),
         *(["## Reading", "", reading.strip(), ""] if reading else []),
         "## Results per sea state",
         "",

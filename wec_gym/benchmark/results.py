@@ -17,6 +17,14 @@ Every row carries two labels, so that rows are compared on equal footing:
     ``"per-sea-state"``: fitted anew for each sea state of the suite;
     ``"per-scatter"``: fitted once on a fixed set of training sea states (one or more)
     and run unchanged on every sea state; ``"none"``: nothing fitted to waves.
+
+A learned *configuration* (an algorithm with its hyperparameters) trained with several
+training seeds is one row per seed; :attr:`BenchmarkResult.configurations` says which
+rows form which configuration. With a ceiling, :meth:`BenchmarkResult.training_seed_statistics`
+turns each configuration's rows into normalised scores per (training seed, sea state)
+and their interquartile mean and mean with stratified-bootstrap intervals, and compares
+each configuration with a hand-made law (:data:`DEFAULT_LAW` by default) by the
+probability of improvement (:mod:`wec_gym.benchmark.statistics`).
 """
 
 from __future__ import annotations
@@ -26,6 +34,7 @@ import dataclasses
 import io
 import json
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -36,15 +45,31 @@ from numpy.typing import NDArray
 
 from ..evaluation import EvaluationResult
 from .references import REFERENCES, ReferenceLoads, yardstick
+from .statistics import (
+    Aggregate,
+    Comparison,
+    aggregate_scores,
+    best_configuration,
+    compare,
+    interquartile_mean,
+    run_scores,
+)
 from .suites import BenchmarkSuite
 
 __all__ = [
+    "DEFAULT_LAW",
     "RESULTS_SCHEMA_VERSION",
+    "STATISTICS_CONFIDENCE",
+    "STATISTICS_REPS",
+    "STATISTICS_SEED",
     "TRACKS",
     "TUNINGS",
     "BenchmarkResult",
     "BenchmarkRow",
+    "ConfigurationStatistics",
     "Trace",
+    "TrainingSeedStatistics",
+    "check_configurations",
     "require_label",
     "results_schema",
 ]
@@ -54,9 +79,18 @@ TRACKS = ("blind", "told-sea-state", "clairvoyant")
 #: What a controller's parameters were fitted to before it runs (see the module docstring).
 TUNINGS = ("per-sea-state", "per-scatter", "none")
 #: Version of the layout of :meth:`BenchmarkResult.to_dict`, its ``"schema_version"``.
-RESULTS_SCHEMA_VERSION = 1
+RESULTS_SCHEMA_VERSION = 2
 #: File name of the JSON Schema of the results, in this package.
 _SCHEMA_FILE = "results.schema.json"
+#: The row that the learned configurations are compared with when the run has it: the
+#: hand-made wave-by-wave phase law (``agents.wave_by_wave``), tuned per sea state.
+DEFAULT_LAW = "wave-by-wave"
+#: Bootstrap replicates of the statistics over training seeds.
+STATISTICS_REPS = 2000
+#: Nominal coverage of their intervals [-].
+STATISTICS_CONFIDENCE = 0.95
+#: Seed of their resampling: the same result always gives the same intervals.
+STATISTICS_SEED = 0
 
 
 def require_label(name: str, value: Any, allowed: tuple[str, ...]) -> str:
@@ -74,6 +108,102 @@ def require_label(name: str, value: Any, allowed: tuple[str, ...]) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise ValueError(f"{name} must be one of {list(allowed)}; got {value!r}")
     return value
+
+
+def check_configurations(
+    configurations: Mapping[str, Iterable[str]] | None,
+    controllers: Iterable[str],
+    *,
+    ceiling: str | None = None,
+    law: str | None = None,
+) -> dict[str, tuple[str, ...]]:
+    """The grouping of rows into learned configurations, checked; and the law against it.
+
+    Parameters
+    ----------
+    configurations : mapping of str to sequence of str, or None
+        Configuration name to its rows, one per training seed (``None``: no
+        configurations). A configuration of one row is allowed (it gets no interval).
+    controllers : iterable of str
+        The row names of the run, references included.
+    ceiling : str, optional
+        The run's ceiling, which is no configuration's row and not the law.
+    law : str, optional
+        The row the configurations are compared with: a row of the run, in no
+        configuration, not the ceiling.
+
+    Returns
+    -------
+    dict of str to tuple of str
+        The configurations in their given order, each row in its given order.
+
+    Raises
+    ------
+    TypeError
+        ``configurations`` not a mapping; a name that is not a non-empty string; the rows
+        of a configuration given as one string instead of a sequence of names.
+    ValueError
+        A configuration with no row; a row that is not in the run, is a reference or
+        the ceiling; a row named twice, in one configuration or in two; a law that is
+        not a row of the run, is the ceiling or is a configuration's row.
+    """
+    rows = list(controllers)
+    groups: dict[str, tuple[str, ...]] = {}
+    if configurations is None:
+        configurations = {}
+    if not isinstance(configurations, Mapping):
+        raise TypeError(
+            "configurations must map configuration names to sequences of row names; got "
+            f"{type(configurations).__name__}"
+        )
+    owner: dict[str, str] = {}
+    for name, members in configurations.items():
+        if not isinstance(name, str) or not name.strip():
+            raise TypeError(f"configurations must be keyed by non-empty names; got {name!r}")
+        if isinstance(members, str) or not isinstance(members, Iterable):
+            raise TypeError(
+                f"configurations[{name!r}] must be a sequence of row names (one per training "
+                f"seed); got {members!r}"
+            )
+        members = tuple(members)
+        if not members:
+            raise ValueError(f"configurations[{name!r}] must name at least one row; got none")
+        for row in members:
+            if not isinstance(row, str) or row not in rows:
+                raise ValueError(
+                    f"configurations[{name!r}] names {row!r}, which is not a row of the run; "
+                    f"the rows are {rows}"
+                )
+            if row in REFERENCES or row == ceiling:
+                what = "a reference" if row in REFERENCES else "the ceiling"
+                raise ValueError(
+                    f"configurations[{name!r}] names {row!r}, {what}: a configuration's rows "
+                    "are the policies of its training seeds"
+                )
+            if row in owner:
+                where = (
+                    f"configurations[{name!r}] names the row {row!r} twice"
+                    if owner[row] == name
+                    else f"configurations[{owner[row]!r}] and configurations[{name!r}] both "
+                    f"name the row {row!r}"
+                )
+                raise ValueError(f"{where}: a row is one training seed of one configuration")
+            owner[row] = name
+        groups[name] = members
+    if law is not None:
+        if law not in rows:
+            raise ValueError(f"law must be a row of the run, one of {rows}; got {law!r}")
+        if law == ceiling:
+            raise ValueError(
+                f"law must not be the ceiling {ceiling!r}, whose normalised score is 1 by "
+                "definition"
+            )
+        if law in owner:
+            raise ValueError(
+                f"law must be a row with no training seeds (a hand-made law); {law!r} is a "
+                f"row of configurations[{owner[law]!r}]"
+            )
+    return groups
 
 
 def results_schema() -> dict[str, Any]:
@@ -238,6 +368,178 @@ class Trace:
         return out
 
 
+def _seed_to_json(seed: Any) -> int | None:
+    return (
+        int(seed) if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) else None
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class ConfigurationStatistics:
+    """One learned configuration's normalised scores over its training seeds.
+
+    Parameters
+    ----------
+    name : str
+        The configuration.
+    controllers : tuple of str
+        Its rows, one per training seed.
+    training_seeds : tuple of int or None
+        Each row's training seed (``None`` where the controller does not say).
+    sea_states : tuple of str
+        The sea states, the columns of ``scores``.
+    scores : ndarray, shape (n_runs, n_sea_states)
+        Normalised score of each row on each sea state, the evaluation seeds averaged
+        first (:func:`~wec_gym.benchmark.statistics.run_scores`) [-]: 0 at the oracle, 1
+        at the ceiling.
+    aggregate : Aggregate or None
+        IQM and mean with their bootstrap intervals; ``None`` for a configuration of one
+        run, which no interval describes.
+    comparison : Comparison or None
+        The configuration (X) against the law (Y, one run held fixed); ``None`` without a
+        law or with one run.
+    """
+
+    name: str
+    controllers: tuple[str, ...]
+    training_seeds: tuple[int | None, ...]
+    sea_states: tuple[str, ...]
+    scores: NDArray[np.float64]
+    aggregate: Aggregate | None
+    comparison: Comparison | None
+
+    @property
+    def n_runs(self) -> int:
+        """Runs (training seeds) per sea state."""
+        return int(self.scores.shape[0])
+
+    @property
+    def iqm(self) -> float:
+        """Interquartile mean of the scores, runs and sea states pooled [-]."""
+        return interquartile_mean(self.scores)
+
+    @property
+    def mean(self) -> float:
+        """Mean over sea states of the mean over runs [-]."""
+        return float(self.scores.mean(axis=0).mean())
+
+    @property
+    def note(self) -> str | None:
+        """Why the configuration has no interval, in words; ``None`` when it has one."""
+        if self.aggregate is not None:
+            return None
+        return f"{self.n_runs} training seed: an interval over training seeds needs at least 2"
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data: point estimates, intervals, verdicts and every run's scores."""
+        return {
+            "controllers": list(self.controllers),
+            "n_runs": self.n_runs,
+            "n_sea_states": len(self.sea_states),
+            "iqm": self.iqm,
+            "mean": self.mean,
+            "aggregate": None if self.aggregate is None else self.aggregate.to_dict(),
+            "comparison": None if self.comparison is None else self.comparison.to_dict(),
+            "note": self.note,
+            "runs": [
+                {
+                    "controller": controller,
+                    "training_seed": seed,
+                    "scores": dict(zip(self.sea_states, scores.tolist(), strict=True)),
+                }
+                for controller, seed, scores in zip(
+                    self.controllers, self.training_seeds, self.scores, strict=True
+                )
+            ],
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class TrainingSeedStatistics:
+    """Every configuration's statistics over training seeds, and the verdicts.
+
+    Parameters
+    ----------
+    configurations : dict of str to ConfigurationStatistics
+        By configuration, in the order of the run.
+    law : str or None
+        The row the configurations are compared with.
+    law_scores : ndarray or None, shape (n_sea_states,)
+        Its normalised score per sea state [-].
+    sea_states : tuple of str
+        The sea states.
+    best : str or None
+        :func:`~wec_gym.benchmark.statistics.best_configuration` of the configurations
+        with an interval, when there are at least 2 of them and one's IQM interval lies
+        above all the others'; ``None`` otherwise (:attr:`best_note` says which).
+    reps : int
+        Bootstrap replicates.
+    confidence : float
+        Nominal coverage of the intervals [-].
+    seed : int, numpy.random.Generator or None
+        Seed of the resampling.
+    """
+
+    configurations: dict[str, ConfigurationStatistics]
+    law: str | None
+    law_scores: NDArray[np.float64] | None
+    sea_states: tuple[str, ...]
+    best: str | None
+    reps: int
+    confidence: float
+    seed: Any
+
+    @property
+    def aggregates(self) -> dict[str, Aggregate]:
+        """The configurations with an interval (2 runs or more), by name."""
+        return {
+            name: stats.aggregate
+            for name, stats in self.configurations.items()
+            if stats.aggregate is not None
+        }
+
+    @property
+    def best_note(self) -> str:
+        """The verdict on the best configuration, in words."""
+        ranked = list(self.aggregates)
+        if len(ranked) < 2:
+            return (
+                f"{len(ranked)} configuration with an interval (at least 2 training seeds): "
+                "none to rank it against, so no best configuration is named"
+                if ranked
+                else "no configuration has an interval (each has 1 training seed), so no "
+                "best configuration is named"
+            )
+        if self.best is None:
+            return (
+                "no single best configuration: no IQM interval lies above all the others "
+                f"(of {', '.join(ranked)})"
+            )
+        return (
+            f"{self.best} is the best configuration: its IQM interval lies above those of "
+            + ", ".join(n for n in ranked if n != self.best)
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data, in the layout of the ``"statistics"`` of :func:`results_schema`."""
+        law_scores = self.law_scores
+        return {
+            "reps": self.reps,
+            "confidence": self.confidence,
+            "seed": _seed_to_json(self.seed),
+            "sea_states": list(self.sea_states),
+            "law": self.law,
+            "law_scores": None
+            if law_scores is None
+            else dict(zip(self.sea_states, law_scores.tolist(), strict=True)),
+            "law_iqm": None if law_scores is None else interquartile_mean(law_scores[None, :]),
+            "law_mean": None if law_scores is None else float(law_scores.mean()),
+            "best": self.best,
+            "best_note": self.best_note,
+            "configurations": {name: c.to_dict() for name, c in self.configurations.items()},
+        }
+
+
 @dataclass(frozen=True, eq=False)
 class BenchmarkResult:
     """Every controller on every sea state of a suite.
@@ -255,8 +557,9 @@ class BenchmarkResult:
         ``type`` (class name), ``run_dir`` (a trained policy's run directory, or
         ``None``), ``own_env_config`` (whether it ran on its own env config), ``track``
         (:data:`TRACKS`), ``tuning`` (:data:`TUNINGS`), ``labels_declared`` (whether the
-        controller declared its labels, or the runner inferred them) and
-        ``description`` (one line, possibly empty).
+        controller declared its labels, or the runner inferred them),
+        ``description`` (one line, possibly empty) and ``training_seed`` (a trained
+        policy's training seed, or ``None``; optional).
     traces : tuple of Trace
         Recorded windows for the report (the best trained policy, the best controller,
         the ceiling and the oracle).
@@ -267,6 +570,11 @@ class BenchmarkResult:
         Wall-clock time of the whole run [s].
     package_version : str
         ``wec_gym.__version__``.
+    configurations : dict of str to tuple of str
+        Learned configurations by name, each the rows of its training seeds
+        (:func:`check_configurations`); empty when the run groups none.
+    law : str or None
+        The row the configurations are compared with (a hand-made law), or ``None``.
     """
 
     suite: BenchmarkSuite
@@ -277,6 +585,14 @@ class BenchmarkResult:
     ceiling: str | None = None
     wall_time: float = 0.0
     package_version: str = ""
+    configurations: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    law: str | None = None
+
+    def __post_init__(self) -> None:
+        groups = check_configurations(
+            self.configurations, self.controllers, ceiling=self.ceiling, law=self.law
+        )
+        object.__setattr__(self, "configurations", groups)
 
     # ------------------------------------------------------------------ lookup
     @property
@@ -373,6 +689,108 @@ class BenchmarkResult:
             return math.nan
         return (self.row(sea_state, controller).summary()["ratio_to_oracle"] - 1.0) / top
 
+    def training_seed(self, controller: str) -> int | None:
+        """A row's training seed (a trained policy's), or ``None``."""
+        seed = self._meta(controller).get("training_seed")
+        return None if seed is None else int(seed)
+
+    def configuration_of(self, controller: str) -> str | None:
+        """The configuration a row is a training seed of, or ``None``."""
+        self._meta(controller)
+        for name, members in self.configurations.items():
+            if controller in members:
+                return name
+        return None
+
+    def statistics_unavailable(self) -> str | None:
+        """Why :meth:`training_seed_statistics` is ``None``, in words; ``None`` if it is not."""
+        if not self.configurations:
+            return "the run groups no rows into learned configurations"
+        if self.ceiling is None:
+            return (
+                "the run has no ceiling: the normalised score (r - 1) / (r_ceiling - 1) needs one"
+            )
+        for sea in self.sea_state_names:
+            top = float(np.mean(self.row(sea, self.ceiling).ratio))
+            if not top > 1.0:
+                return (
+                    f"the ceiling {self.ceiling} is not above the oracle on {sea} (mean ratio "
+                    f"{top:.4f}): the normalised score divides by its margin"
+                )
+        return None
+
+    def training_seed_statistics(
+        self,
+        *,
+        reps: int = STATISTICS_REPS,
+        confidence: float = STATISTICS_CONFIDENCE,
+        seed: Any = STATISTICS_SEED,
+    ) -> TrainingSeedStatistics | None:
+        """Normalised scores over training seeds, their IQM and mean, and the verdicts.
+
+        For every configuration, the score of each of its rows on each sea state is
+        ``(mean_e r - 1) / (mean_e r_ceiling - 1)`` over the evaluation seeds ``e``
+        (:func:`~wec_gym.benchmark.statistics.run_scores`; it equals
+        :meth:`gap_closed`); a configuration of 2 runs or more gets its IQM and mean
+        with stratified-bootstrap intervals
+        (:func:`~wec_gym.benchmark.statistics.aggregate_scores`) and, when the run has a
+        :attr:`law`, its comparison with the law
+        (:func:`~wec_gym.benchmark.statistics.compare`, the law one run held fixed).
+        Every configuration and the comparisons use the same ``seed``.
+
+        Parameters
+        ----------
+        reps : int
+            Bootstrap replicates.
+        confidence : float
+            Nominal coverage of the intervals, in (0, 1) [-].
+        seed : int, numpy.random.Generator or None
+            Seed of the resampling.
+
+        Returns
+        -------
+        TrainingSeedStatistics or None
+            ``None`` where :meth:`statistics_unavailable` gives a reason: no
+            configurations, no ceiling, or a sea state on which the ceiling is not above
+            the oracle.
+        """
+        if self.statistics_unavailable() is not None:
+            return None
+        assert self.ceiling is not None
+        seas = self.sea_state_names
+        ceiling = [self.row(sea, self.ceiling).ratio for sea in seas]
+
+        def scores(names: Iterable[str]) -> NDArray[np.float64]:
+            return run_scores([[self.row(sea, n).ratio for sea in seas] for n in names], ceiling)
+
+        law_scores = None if self.law is None else scores([self.law])
+        configurations: dict[str, ConfigurationStatistics] = {}
+        for name, members in self.configurations.items():
+            values = scores(members)
+            aggregate = comparison = None
+            if len(members) >= 2:
+                aggregate = aggregate_scores(values, reps=reps, confidence=confidence, seed=seed)
+                if law_scores is not None:
+                    comparison = compare(
+                        values, law_scores, reps=reps, confidence=confidence, seed=seed,
+                        y_fixed=True,
+                    )  # fmt: skip
+            configurations[name] = ConfigurationStatistics(
+                name, members, tuple(self.training_seed(n) for n in members), tuple(seas),
+                values, aggregate, comparison,
+            )  # fmt: skip
+        with_intervals = {n: c.aggregate for n, c in configurations.items() if c.aggregate}
+        return TrainingSeedStatistics(
+            configurations=configurations,
+            law=self.law,
+            law_scores=None if law_scores is None else law_scores[0],
+            sea_states=tuple(seas),
+            best=best_configuration(with_intervals) if len(with_intervals) >= 2 else None,
+            reps=reps,
+            confidence=confidence,
+            seed=seed,
+        )
+
     def figures(self, sea_state: str, controller: str) -> dict[str, float]:
         """A row's summary with its gap closed (when there is a ceiling), by column key."""
         summary = self.row(sea_state, controller).summary()
@@ -429,8 +847,12 @@ class BenchmarkResult:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (strict-JSON-ready: non-finite numbers become ``None``), in the
-        layout of :func:`results_schema`; ``ctrl_dt`` is the suite's control interval [s]
-        and ``tracks`` the controllers grouped by track."""
+        layout of :func:`results_schema`; ``ctrl_dt`` is the suite's control interval [s],
+        ``tracks`` the controllers grouped by track, ``configurations`` the rows of each
+        learned configuration, ``law`` the row they are compared with and ``statistics``
+        :meth:`training_seed_statistics` (``None``, with the reason in
+        ``statistics_unavailable``, where there are none)."""
+        statistics = self.training_seed_statistics()
         return _json_ready(
             {
                 "schema_version": RESULTS_SCHEMA_VERSION,
@@ -452,6 +874,10 @@ class BenchmarkResult:
                     for sea in self.suite.sea_states
                     if (bounds := yardstick(self.suite, sea)) is not None
                 },
+                "configurations": {k: list(v) for k, v in self.configurations.items()},
+                "law": self.law,
+                "statistics": None if statistics is None else statistics.to_dict(),
+                "statistics_unavailable": self.statistics_unavailable(),
                 "rows": [row.to_dict() for row in self.rows],
                 "traces": [trace.to_dict() for trace in self.traces],
             }

@@ -9,13 +9,18 @@ is refused. A controller may declare its track and tuning
 (:data:`~wec_gym.benchmark.results.TRACKS`, :data:`~wec_gym.benchmark.results.TUNINGS`)
 by being passed as a :class:`LabelledController`; otherwise the runner infers them from
 what the benchmark gives it (:func:`inferred_labels`).
+
+Rows may be grouped into learned configurations (``configurations={name: [rows]}``, one
+row per training seed of the configuration) and compared with a hand-made law (``law``,
+:data:`~wec_gym.benchmark.results.DEFAULT_LAW` when the run has it): the result's
+:meth:`~wec_gym.benchmark.BenchmarkResult.training_seed_statistics`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,7 +33,16 @@ from ..envs.wave_to_wire import WaveToWireEnv
 from ..evaluation import EvaluationResult, evaluate, wrap_for
 from ..version import __version__
 from .references import ORACLE, REFERENCES, TUNED_CONSTANT, ReferenceLoads, reference_loads
-from .results import TRACKS, TUNINGS, BenchmarkResult, BenchmarkRow, Trace, require_label
+from .results import (
+    DEFAULT_LAW,
+    TRACKS,
+    TUNINGS,
+    BenchmarkResult,
+    BenchmarkRow,
+    Trace,
+    check_configurations,
+    require_label,
+)
 from .suites import BenchmarkSuite, resolve_suite
 
 __all__ = [
@@ -191,6 +205,18 @@ def _labels(name: str, entry: Any, ceiling: str | None) -> tuple[str, str, str, 
     return track, tuning, "", False
 
 
+def _training_seed(controller: Any) -> int | None:
+    """A trained policy's training seed: its ``training_seed``, else ``metadata["seed"]``
+    (a loaded policy's ``config.json``); ``None`` for anything else."""
+    seed = getattr(controller, "training_seed", None) if _is_predictor(controller) else None
+    if seed is None and _is_predictor(controller):
+        metadata = getattr(controller, "metadata", None)
+        seed = metadata.get("seed") if isinstance(metadata, Mapping) else None
+    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0:
+        return int(seed)
+    return None
+
+
 def _own_env_config(name: str, controller: Any) -> EnvConfig | None:
     own = getattr(controller, "env_config", None) if _is_predictor(controller) else None
     if own is None:
@@ -234,6 +260,8 @@ def run_benchmark(
     n_envs: int = 1,
     trace: bool = True,
     ceiling: str | None = None,
+    configurations: Mapping[str, Iterable[str]] | None = None,
+    law: str | None = DEFAULT_LAW,
 ) -> BenchmarkResult:
     """Score controllers on every sea state of a suite against the golden-section oracle.
 
@@ -274,6 +302,20 @@ def run_benchmark(
         preview of :mod:`agents.preview`): every row then also reports the share of the
         oracle-to-ceiling gap it closes (:meth:`BenchmarkResult.gap_closed`), and the
         ceiling is never the "best controller". Its track is ``"clairvoyant"``.
+    configurations : mapping of str to sequence of str, optional
+        Learned configurations: a name to the rows, among ``controllers``, of its
+        training seeds (e.g. ``{"ppo": ["ppo/seed-0", "ppo/seed-1"]}``); a row belongs to
+        one configuration at most, and one row is a configuration of one run (no
+        interval). With a ``ceiling``, the result's
+        :meth:`~wec_gym.benchmark.BenchmarkResult.training_seed_statistics` scores each
+        configuration over its training seeds. A row's training seed is read from the
+        controller's ``training_seed``, else from its ``metadata["seed"]`` (a policy
+        loaded with :func:`agents.policies.load_policy`).
+    law : str or None
+        The row, among ``controllers`` and outside every configuration, that the
+        configurations are compared with (probability of improvement); default
+        :data:`~wec_gym.benchmark.results.DEFAULT_LAW`, left out without a word when the
+        run has no such row; ``None`` for no comparison.
 
     Returns
     -------
@@ -284,12 +326,15 @@ def run_benchmark(
     ValueError
         If ``suite`` is an unknown name, ``controllers`` is empty or uses a reference
         name, ``ceiling`` is not one of them (or declares another track than
-        ``"clairvoyant"``), or a controller's plant or control interval differs from the
+        ``"clairvoyant"``), a controller's plant or control interval differs from the
         suite's (checked before anything runs for a controller with its own env config,
-        when it is built for a factory).
+        when it is built for a factory), or ``configurations`` or ``law`` do not fit the
+        rows (:func:`~wec_gym.benchmark.results.check_configurations`; checked before
+        anything runs).
     TypeError
-        If ``controllers`` is not a mapping, or a controller has no ``predict`` and is not
-        a factory (or its factory returns no Predictor).
+        If ``controllers`` is not a mapping, a controller has no ``predict`` and is not
+        a factory (or its factory returns no Predictor), or ``configurations`` is not a
+        mapping of names to sequences of row names.
     """
     suite = resolve_suite(suite)
     checked = _check_controllers(controllers)
@@ -297,6 +342,11 @@ def run_benchmark(
         raise ValueError(
             f"ceiling must be the name of one of the controllers {list(checked)}; got {ceiling!r}"
         )
+    if law == DEFAULT_LAW and law not in checked:
+        law = None
+    groups = check_configurations(
+        configurations, [*REFERENCES, *checked], ceiling=ceiling, law=law
+    )
     labels = {name: _labels(name, controllers[name], ceiling) for name in checked}
     own = {name: _own_env_config(name, c) for name, c in checked.items()}
     for name, cfg in own.items():
@@ -314,7 +364,7 @@ def run_benchmark(
         meta[reference] = {
             "kind": "reference", "type": "constant", "run_dir": None, "own_env_config": False,
             "track": track, "tuning": tuning, "labels_declared": True,
-            "description": description,
+            "description": description, "training_seed": None,
         }  # fmt: skip
     for name, c in checked.items():
         run_dir = getattr(c, "run_dir", None)
@@ -328,6 +378,7 @@ def run_benchmark(
             "tuning": tuning,
             "labels_declared": declared,
             "description": description,
+            "training_seed": _training_seed(c),
         }
     t_start = time.perf_counter()
     rows: list[BenchmarkRow] = []
@@ -398,6 +449,8 @@ def run_benchmark(
         ceiling=ceiling,
         wall_time=0.0,
         package_version=__version__,
+        configurations=groups,
+        law=law,
     )
     traces: list[Trace] = []
     if trace:
