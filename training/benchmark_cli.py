@@ -16,6 +16,15 @@ deterministic)``), a factory ``factory(env_config) -> Predictor`` (a class takin
 env config is one), or a :class:`wec_gym.benchmark.LabelledController` wrapping either
 to declare its track and tuning (otherwise inferred,
 :func:`wec_gym.benchmark.inferred_labels`). ``NAME`` defaults to the attribute's name.
+
+``--policies DIR ...`` names learned configurations: each ``DIR`` is a run directory (a
+``config.json`` and a model, as ``wec-gym train`` writes), a configuration of one run
+named after it, or a configuration folder holding one run directory per training seed
+(``ppo-specialist/seed-0``, ``seed-1``, ...), whose policies are scored as rows
+``<configuration>/seed-<k>``, ``k`` the ``"seed"`` of each ``config.json``
+(:func:`policy_configuration`). With the ceiling, the report gives each configuration's
+statistics over its training seeds and compares it with the law ``--law NAME``
+(:data:`wec_gym.benchmark.DEFAULT_LAW` when that row is scored).
 """
 
 from __future__ import annotations
@@ -39,6 +48,7 @@ __all__ = [
     "load_controller",
     "load_object",
     "load_suite",
+    "policy_configuration",
     "retrain_policies",
     "run",
     "shipped_policy_dirs",
@@ -51,6 +61,74 @@ def shipped_policy_dirs() -> list[Path]:
     if not root.is_dir():
         return []
     return sorted(p for p in root.iterdir() if (p / "config.json").is_file())
+
+
+def _training_seed(run_dir: Path) -> int:
+    """The ``"seed"`` of a run directory's ``config.json``: the seed of its training run."""
+    path = run_dir / "config.json"
+    try:
+        config = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as error:
+        raise ValueError(f"--policies: {str(path)!r} is not valid JSON: {error}") from None
+    seed = config.get("seed") if isinstance(config, dict) else None
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise ValueError(
+            f"--policies: {str(path)!r} must record the training seed as an integer >= 0 "
+            f'under "seed" to name its row <configuration>/seed-<k>; got {seed!r}'
+        )
+    return seed
+
+
+def _seed_rows(name: str, run_dirs: list[Path]) -> dict[str, Path]:
+    """``<name>/seed-<k>`` to each run directory, by training seed."""
+    seeded = sorted(((_training_seed(d), d) for d in run_dirs), key=lambda item: item[0])
+    rows: dict[str, Path] = {}
+    for seed, run_dir in seeded:
+        row = f"{name}/seed-{seed}"
+        if row in rows:
+            raise ValueError(
+                f"--policies: {str(rows[row])!r} and {str(run_dir)!r} of configuration "
+                f"{name!r} both record training seed {seed}: one run per training seed"
+            )
+        rows[row] = run_dir
+    return rows
+
+
+def policy_configuration(path: Path) -> tuple[str, dict[str, Path]]:
+    """The learned configuration of one ``--policies`` folder: its name and its rows.
+
+    Parameters
+    ----------
+    path : Path
+        A run directory (with ``config.json``): a configuration of one run, named after
+        the directory, its row too; or a configuration folder whose subdirectories with
+        a ``config.json`` are the runs of its training seeds (other entries are passed
+        over), named after the folder, each row ``<folder>/seed-<k>`` with ``k`` the
+        ``"seed"`` of the run's ``config.json``.
+
+    Returns
+    -------
+    (str, dict of str to Path)
+        The configuration's name and its run directories by row name, in the order of
+        the training seeds.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--policies`` and the path: neither a run directory nor a folder of
+        them; a run without an integer training seed; two runs with the same one.
+    """
+    if (path / "config.json").is_file():
+        return path.name, {path.name: path}
+    runs = (
+        sorted(d for d in path.iterdir() if (d / "config.json").is_file()) if path.is_dir() else []
+    )
+    if not runs:
+        raise ValueError(
+            f"--policies: {str(path)!r} is neither a run directory (no config.json) nor a "
+            "configuration folder of run directories (one per training seed)"
+        )
+    return path.name, _seed_rows(path.name, runs)
 
 
 def load_object(option: str, spec: str) -> Any:
@@ -195,9 +273,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="with --full: evaluate the shipped policies instead of retraining them",
     )  # fmt: skip
     parser.add_argument(
-        "--policies", type=Path, nargs="*", default=None, metavar="RUN_DIR",
-        help="run directories of trained policies (default: the shipped ones; none if "
-        "given no directory)",
+        "--policies", type=Path, nargs="*", default=None, metavar="DIR",
+        help="learned configurations: a run directory of one trained policy, or a folder of "
+        "run directories, one per training seed, scored as rows <folder>/seed-<k> (default: "
+        "the shipped policies; none if given no directory)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--law", default=None, metavar="NAME",
+        help="the row (a hand-made law) that the configurations are compared with "
+        "(default: wave-by-wave, when it is scored)",
     )  # fmt: skip
     parser.add_argument(
         "--controller", nargs="+", action="extend", default=[],
@@ -258,7 +342,13 @@ def run(args: argparse.Namespace) -> int:
         default_controllers,
         preview_name,
     )
-    from wec_gym.benchmark import FULL, REFERENCES, write_report
+    from wec_gym.benchmark import (
+        DEFAULT_LAW,
+        FULL,
+        REFERENCES,
+        check_configurations,
+        write_report,
+    )
     from wec_gym.benchmark import run as run_suite
 
     full = bool(args.full)
@@ -274,38 +364,85 @@ def run(args: argparse.Namespace) -> int:
                 "NAME=package.module:attr"
             )
         outside[name] = controller
-    policy_dirs = shipped_policy_dirs() if args.policies is None else list(args.policies)
-    for path in policy_dirs:
-        if not (path / "config.json").is_file():
-            raise ValueError(f"--policies: {str(path)!r} is not a run directory (no config.json)")
+    folders = shipped_policy_dirs() if args.policies is None else list(args.policies)
+    configurations: dict[str, dict[str, Path]] = {}
+    for folder in folders:
+        name, runs = policy_configuration(folder)
+        if name in configurations:
+            raise ValueError(
+                f"--policies: two configurations are named {name!r} (the folder's name); "
+                "rename one"
+            )
+        configurations[name] = runs
+    policy_rows = [row for runs in configurations.values() for row in runs]
     switching = args.switching or ("tuned" if full else "fixed")
     preview = None
     if not args.no_ceiling:
         preview = PREVIEW_SETTINGS if suite is FULL else QUICK_PREVIEW_SETTINGS
     # a clash of names is found before any retraining
-    taken = set(
+    baselines = list(
         default_controllers(switching=switching, preview=preview, baselines=not args.no_baselines)
-    ) | {path.name for path in policy_dirs}
+    )
+    taken = set(baselines) | set(policy_rows)
     for name in outside:
         if name in taken:
             raise ValueError(
                 f"--controller: the name {name!r} is taken by another row of the benchmark; "
                 "give another with NAME=package.module:attr"
             )
+    for row in policy_rows:
+        if row in baselines or row in REFERENCES:
+            raise ValueError(
+                f"--policies: the row name {row!r} is taken by another row of the benchmark; "
+                "rename the run directory"
+            )
+    row_names = [*REFERENCES, *baselines, *policy_rows, *outside]
+    ceiling = None if preview is None else preview_name(preview)
+    if args.law is not None and args.law not in row_names:
+        raise ValueError(
+            f"--law must name a row of the benchmark, one of {row_names}; got {args.law!r}"
+        )
+    law = args.law if args.law is not None else DEFAULT_LAW
+    law = law if law in row_names else None
+    # the grouping and the law are checked against the rows before any retraining
+    check_configurations(
+        {name: list(runs) for name, runs in configurations.items()}, row_names,
+        ceiling=ceiling, law=law,
+    )  # fmt: skip
     output = args.output if args.output is not None else (Path("docs") if full else None)
     if output is not None:
         output.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     if full and not args.skip_training:
-        policy_dirs = retrain_policies(
-            policy_dirs, Path("runs") / "benchmark", not args.no_progress
-        )
-    policies = [load_policy(path, name=path.name) for path in policy_dirs]
+        runs_dir, progress = Path("runs") / "benchmark", not args.no_progress
+        for name, runs in configurations.items():
+            if list(runs) == [name]:  # a run directory of its own, retrained under its name
+                configurations[name] = {
+                    name: retrain_policies([runs[name]], runs_dir, progress)[0]
+                }
+            else:  # a configuration folder: its runs retrained side by side
+                retrained = retrain_policies(list(runs.values()), runs_dir / name, progress)
+                configurations[name] = _seed_rows(name, retrained)
+    policies = {
+        row: load_policy(path, name=row)
+        for runs in configurations.values()
+        for row, path in runs.items()
+    }
     controllers: dict[str, Any] = dict(
         default_controllers(
-            policies, switching=switching, preview=preview, baselines=not args.no_baselines
+            list(policies.values()), switching=switching, preview=preview,
+            baselines=not args.no_baselines,
         )
-    )
+    )  # fmt: skip
+    # the row each policy got (default_controllers keeps a policy's name unless it clashes)
+    row_of = {
+        id(entry.controller): name
+        for name, entry in controllers.items()
+        if hasattr(entry, "controller")
+    }
+    groups = {
+        name: [row_of[id(policies[row])] for row in runs] for name, runs in configurations.items()
+    }
     for name, controller in outside.items():
         if name in controllers:
             raise ValueError(
@@ -318,8 +455,8 @@ def run(args: argparse.Namespace) -> int:
             "nothing to score: --no-baselines, --no-ceiling and no --policies or --controller"
         )
     result = run_suite(
-        controllers, suite, progress=not args.no_progress,
-        ceiling=None if preview is None else preview_name(preview),
+        controllers, suite, progress=not args.no_progress, ceiling=ceiling,
+        configurations=groups, law=law,
     )  # fmt: skip
     print(result.table())
     if output is not None:
