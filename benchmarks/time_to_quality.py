@@ -9,6 +9,8 @@ other in one run on this machine:
 
 - ``before``: SB3's ``DummyVecEnv`` of single envs, torch's default threads, 1 ms plant
   (how the shipped specialist was trained);
+- ``before, 1 torch thread``: the same on one torch thread (what the thread count
+  alone gives);
 - ``after``: the batched env, one torch thread, the training plant's ``sim_dt`` of
   ``--sim-dt`` (the training default).
 
@@ -58,7 +60,7 @@ def time_to_target(
     """Train until the target; the wall time and env steps when it was first reached."""
     from training.train import train
 
-    run_dir = runs / name
+    run_dir = runs / name.replace(", ", "-").replace(" ", "-")
     shutil.rmtree(run_dir, ignore_errors=True)
     reached: dict[str, Any] = {}
     t0 = time.perf_counter()
@@ -93,6 +95,7 @@ def main() -> None:
     default_threads = torch.get_num_threads()
     setups = {
         "before": dict(vec_env="dummy", torch_threads=default_threads),
+        "before, 1 torch thread": dict(vec_env="dummy", torch_threads=1),
         "after": dict(vec_env="batched", torch_threads=1, env_kwargs={"sim_dt": args.sim_dt}),
     }
     for name, options in setups.items():
