@@ -2,9 +2,12 @@
 # Also usable as: python -m rl_zoo3.train --algo ppo --env wec_gym/WaveToWire-v1 \
 #   --gym-packages wec_gym -conf training/hyperparams/ppo.yml
 # gamma 0.9: the gain from modulating the resistance shows within half a wave period.
+# env_kwargs: the task of the shipped policies; sim_dt 4 ms is the training plant
+# (docs/training_time_step.md), held-out evaluations and the benchmark run on 1 ms.
 wec_gym/WaveToWire-v1:
   env_kwargs:
     ctrl_dt: 0.5
+    sim_dt: 0.004
     observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
@@ -23,6 +26,7 @@ wec_gym/WaveToWire-v1:
 wec_gym/WaveToWireScatter-v1:
   env_kwargs:
     ctrl_dt: 0.5
+    sim_dt: 0.004
     observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 5e5
   policy: 'MlpPolicy'

@@ -1,9 +1,12 @@
 # Recurrent PPO (sb3-contrib) for the load-control env, in rl-baselines3-zoo's format
 # (rl_zoo3 calls the algorithm "ppo_lstm"): the LSTM may infer the wave's phase and the
 # sea state from what it has observed.
+# env_kwargs: the task of the shipped policies; sim_dt 4 ms is the training plant
+# (docs/training_time_step.md), held-out evaluations and the benchmark run on 1 ms.
 wec_gym/WaveToWire-v1:
   env_kwargs:
     ctrl_dt: 0.5
+    sim_dt: 0.004
     observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 3e5
   policy: 'MlpLstmPolicy'

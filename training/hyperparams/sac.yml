@@ -1,8 +1,11 @@
 # SAC for the load-control env, in rl-baselines3-zoo's format. A small network and one
 # gradient step per 8 env steps keep it affordable on a CPU.
+# env_kwargs: the task of the shipped policies; sim_dt 4 ms is the training plant
+# (docs/training_time_step.md), held-out evaluations and the benchmark run on 1 ms.
 wec_gym/WaveToWire-v1:
   env_kwargs:
     ctrl_dt: 0.5
+    sim_dt: 0.004
     observations: [eta, velocity, dc_voltage, position, resistance]
   n_timesteps: !!float 5e4
   policy: 'MlpPolicy'
