@@ -301,3 +301,8 @@ def test_interval_figure_writes_a_png(tmp_path) -> None:
     assert path.stat().st_size > 5000
     with pytest.raises(ValueError, match="aggregates must hold at least 1"):
         interval_figure({}, tmp_path / "empty.png")
+    with_law = interval_figure(aggregates, tmp_path / "law.png", {"the law": (0.5, 0.45)})
+    assert with_law.read_bytes() != path.read_bytes()  # the law's line is drawn
+    for bad in ((0.5,), (0.5, float("nan")), "ab"):
+        with pytest.raises(ValueError, match=r"references\['law'\] must be two finite"):
+            interval_figure(aggregates, tmp_path / "bad.png", {"law": bad})

@@ -416,7 +416,15 @@ def write_report(
         files["time_series_figure"] = plot_benchmark_traces(result, out / "time_series.png")
     stats = result.training_seed_statistics()
     if stats is not None and stats.aggregates:
-        files["interval_figure"] = interval_figure(stats.aggregates, out / INTERVAL_FIGURE)
+        law = stats.to_dict()
+        references = (
+            {f"{law['law']} (the law)": (law["law_iqm"], law["law_mean"])}
+            if law.get("law") is not None and law.get("law_iqm") is not None
+            else None
+        )
+        files["interval_figure"] = interval_figure(
+            stats.aggregates, out / INTERVAL_FIGURE, references
+        )
     files["markdown"] = out / "benchmark.md"
     files["markdown"].write_text(_markdown(result, out, files, reading), encoding="utf-8")
     return files

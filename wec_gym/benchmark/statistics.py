@@ -748,7 +748,11 @@ def _check_aggregates(aggregates: Mapping[str, Aggregate]) -> None:
 
 
 # --------------------------------------------------------------------------- figure
-def interval_figure(aggregates: Mapping[str, Aggregate], path: str | Path) -> Path:
+def interval_figure(
+    aggregates: Mapping[str, Aggregate],
+    path: str | Path,
+    references: Mapping[str, tuple[float, float]] | None = None,
+) -> Path:
     """Horizontal interval bars of the IQM and the mean per configuration; saved as PNG.
 
     Two panels side by side, IQM on the left and mean on the right, one row per
@@ -763,6 +767,9 @@ def interval_figure(aggregates: Mapping[str, Aggregate], path: str | Path) -> Pa
         Each configuration's :func:`aggregate_scores`, at least one.
     path : str or Path
         Output PNG file.
+    references : mapping of str to (float, float), optional
+        Rows with no training seeds to draw as labelled vertical lines, such as the
+        hand-made law: name to ``(IQM, mean)`` of its normalised scores [-].
 
     Returns
     -------
@@ -772,7 +779,8 @@ def interval_figure(aggregates: Mapping[str, Aggregate], path: str | Path) -> Pa
     Raises
     ------
     ValueError
-        An empty mapping or a value that is not an :class:`Aggregate`.
+        An empty mapping or a value that is not an :class:`Aggregate`, or a reference
+        that is not two finite numbers.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -780,6 +788,16 @@ def interval_figure(aggregates: Mapping[str, Aggregate], path: str | Path) -> Pa
     if not aggregates:
         raise ValueError("aggregates must hold at least 1 configuration; got an empty mapping")
     _check_aggregates(aggregates)
+    lines = dict(references or {})
+    for name, pair in lines.items():
+        try:
+            values = np.asarray(pair, dtype=float)
+        except (TypeError, ValueError):
+            values = np.full(0, np.nan)
+        if values.shape != (2,) or not np.all(np.isfinite(values)):
+            raise ValueError(
+                f"references[{name!r}] must be two finite numbers (IQM, mean); got {pair!r}"
+            )
     path = Path(path)
     names = list(aggregates)
     rows = np.arange(len(names))[::-1]
@@ -801,6 +819,11 @@ def interval_figure(aggregates: Mapping[str, Aggregate], path: str | Path) -> Pa
         ax.vlines([iv.estimate for iv in intervals], rows - 0.3, rows + 0.3, colors="k", lw=2)
         for reference in (0.0, 1.0):
             ax.axvline(reference, color="0.4", lw=0.8, ls=":")
+        for k, (name, pair) in enumerate(lines.items()):
+            value = float(pair[0] if statistic == "iqm" else pair[1])
+            ax.axvline(value, color=f"C{(len(names) + k) % 10}", lw=1.5, ls="--", label=name)
+        if lines:
+            ax.legend(loc="best", fontsize=8)
         ax.set_title(label)
         ax.set_xlabel("normalised score [-] (0 oracle, 1 ceiling)")
     axes[0].set_yticks(rows, names)
