@@ -44,6 +44,8 @@ __all__ = [
 #: Metric reported by every trial, maximised by the search: the mean over the held-out
 #: wave seeds of the mean load power [W] (the env's reward integrated over an episode).
 TUNE_METRIC = "mean_load_power"
+#: CPUs Ray gives each training trial, and the torch threads of its learner.
+TRIAL_CPUS = 1
 #: Distributions of :func:`parse_space` and the arguments each takes.
 DISTRIBUTIONS = {"uniform": 2, "loguniform": 2, "randint": 2, "choice": None}
 #: Default search spaces per algorithm: ``name: [distribution, *arguments]``.
@@ -109,6 +111,7 @@ def _train_trial(config: dict[str, Any], fixed: dict[str, Any]) -> None:
         seed=int(run["seed"]), eval_seeds=fixed["eval_seeds"], eval_freq=fixed["eval_freq"],
         checkpoint_freq=fixed["checkpoint_freq"], resume=resume, progress=False,
         command=run.get("command"), on_evaluation=report,
+        torch_threads=TRIAL_CPUS,  # one learner thread per trial's CPU: no oversubscription
     )  # fmt: skip
 
 
@@ -238,7 +241,9 @@ def train_on_ray(
         specs.append(spec)
     fixed = _fixed(env_id, overrides, env_kwargs, total_timesteps, eval_seeds, eval_freq,
                    checkpoint_freq, resume)  # fmt: skip
-    trainable = tune.with_resources(tune.with_parameters(_train_trial, fixed=fixed), {"cpu": 1})
+    trainable = tune.with_resources(
+        tune.with_parameters(_train_trial, fixed=fixed), {"cpu": TRIAL_CPUS}
+    )
     tuner = tune.Tuner(
         trainable,
         param_space={"run": tune.grid_search(specs)},
@@ -408,7 +413,9 @@ def tune_hyperparameters(
         "algo": algo, "seed": int(seed),
         "hyperparams_file": None if hyperparams_file is None else str(Path(hyperparams_file).absolute()),
     }  # fmt: skip
-    trainable = tune.with_resources(tune.with_parameters(_train_trial, fixed=fixed), {"cpu": 1})
+    trainable = tune.with_resources(
+        tune.with_parameters(_train_trial, fixed=fixed), {"cpu": TRIAL_CPUS}
+    )
     tuner = tune.Tuner(
         trainable,
         param_space={"hyperparams": distributions},
