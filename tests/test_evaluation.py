@@ -32,7 +32,8 @@ def hand_loop(env_config, seed, action):
         load += info["load_energy"]
         pto += info["pto_work"]
         peak = max(peak, info["mean_load_power"])
-        stroke = max(stroke, abs(info["position"]))
+        stroke = max(stroke, info["peak_heave"])
+        assert info["peak_heave"] >= abs(info["position"])  # the end is one of the steps
     duration = env_config.episode_steps * env_config.ctrl_dt
     return {
         "mean_load_power": load / duration,

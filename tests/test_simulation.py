@@ -271,3 +271,25 @@ def test_simulator_state_refuses_to_be_stale(damper_config):
     assert sim.state()["position"] == pytest.approx(sim.plant_state.mechanical[HEAVE])
     with pytest.raises(ValueError, match="record must have"):
         sim.advance(100, np.ones(1), record=Recording.rows(2, every=10))
+
+
+def test_an_intervals_peak_heave_is_the_largest_heave_over_its_every_step(paper_config):
+    """run_interval's peak |z| equals the largest |z| of the same steps recorded one by
+    one (an independent record of every step), not only the interval's end."""
+    from wec_gym.physics.kernel_interface import POSITION, Recording
+    from wec_gym.physics.simulator import Simulator
+
+    wave = wg.IrregularWave(Hs=1.5, Tp=8.0, spectrum="pierson-moskowitz", seed=3)
+    stepped = Simulator(paper_config, wave, 1e-3, horizon=30.0)
+    recorded = Simulator(paper_config, wave, 1e-3, horizon=30.0)
+    beyond_the_end = 0
+    for k in range(40):
+        resistance = 2.0 + (k % 5)
+        interval = stepped.run_interval(250, resistance)
+        start = abs(recorded.plant_state.mechanical[0])
+        record = Recording.rows(250, every=1)
+        recorded.advance(250, np.array([resistance]), record=record)
+        expected = max(start, float(np.abs(record.series[:, POSITION]).max()))
+        assert interval.peak_heave == expected
+        beyond_the_end += interval.peak_heave > abs(interval.series[POSITION])
+    assert beyond_the_end > 10  # most intervals peak between their ends

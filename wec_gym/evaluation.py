@@ -81,7 +81,7 @@ _FIGURES: dict[str, tuple[str, str]] = {
     "mean_mechanical_power": ("mean mechanical power absorbed by the PTO", "W"),
     "efficiency": ("electrical efficiency: load energy / PTO work", "-"),
     "peak_to_mean": ("largest control-interval mean load power / episode mean", "-"),
-    "max_stroke": ("largest |heave| at the ends of the control intervals", "m"),
+    "max_stroke": ("largest |heave| over every simulated step", "m"),
     "decisions_per_second": ("controller decisions per second of wall-clock time", "1/s"),
 }
 
@@ -117,8 +117,8 @@ class EvaluationResult:
         Largest mean load power of a control interval (``info["mean_load_power"]``)
         divided by the episode's mean load power [-] (1 where the mean is 0).
     max_stroke : ndarray
-        Largest ``|info["position"]|``: the heave sampled at the end of each control
-        interval, so a peak between two samples is missed [m].
+        Largest ``info["peak_heave"]``: the largest ``|z|`` over every simulated step
+        of the episode's control intervals [m].
     decisions_per_second : ndarray
         The episode's control steps divided by the wall-clock time spent in the
         controller's ``predict`` for them [1/s]; a batched call that answers every
@@ -217,7 +217,7 @@ class _SeededEpisodes(gym.Wrapper[Any, Any, Any, Any]):
         self._load_energy += float(info["load_energy"])
         self._pto_work += float(info["pto_work"])
         self._peak_load_power = max(self._peak_load_power, float(info["mean_load_power"]))
-        self._max_stroke = max(self._max_stroke, abs(float(info["position"])))
+        self._max_stroke = max(self._max_stroke, float(info["peak_heave"]))
         truncated = truncated or self._steps >= self._episode_steps
         if terminated or truncated:
             info = dict(info)

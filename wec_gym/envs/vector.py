@@ -29,7 +29,7 @@ def _step_envs(
     mode, actions, r_min, r_max, eta, mechanical, electrical, work, model, excitation_t0,
     excitation_h, excitation_value, excitation_slope, elevation_t0, elevation_h,
     elevation_value, elevation_slope, step_index, dt, n_steps, resistance, last_series,
-    last_work, work_delta, history, sources, scales, low, high, observation,
+    last_work, work_delta, peak_heave, history, sources, scales, low, high, observation,
 ):  # pragma: no cover - jit  # fmt: skip
     """Per env: map the action to the load resistance, run the control interval and push
     the sample into the observation (``mode`` says which of these; see ``IDLE``)."""
@@ -40,7 +40,7 @@ def _step_envs(
                 i, mechanical, electrical, work, model, excitation_t0, excitation_h,
                 excitation_value, excitation_slope, elevation_t0, elevation_h,
                 elevation_value, elevation_slope, step_index, dt, n_steps, resistance,
-                last_series, last_work, work_delta,
+                last_series, last_work, work_delta, peak_heave,
             )  # fmt: skip
         if mode[i] != IDLE:
             push_sample(
@@ -257,8 +257,9 @@ class WaveToWireVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.float32], ND
         resistance = np.where(stepping, batch.resistance, 0.0)
         time = np.where(stepping, batch.step_index * batch.dt, 0.0)
         Hs, Tp = np.where(stepping, self._Hs, 0.0), np.where(stepping, self._Tp, 0.0)
+        peak = np.where(stepping, batch.peak_heave, 0.0)
         rewards, info = interval_outcome(
-            list(work), series, resistance, time, Hs, Tp, self.ctrl_dt, self.reward_scale
+            list(work), series, resistance, time, peak, Hs, Tp, self.ctrl_dt, self.reward_scale
         )
         return rewards, truncations, info
 

@@ -52,6 +52,7 @@ def interval_outcome(
     series: Sequence[Any] | NDArray[Any],
     resistance: Any,
     time: Any,
+    peak_heave: Any,
     Hs: Any,
     Tp: Any,
     ctrl_dt: float,
@@ -75,6 +76,8 @@ def interval_outcome(
         Load resistance held [ohm].
     time : float or ndarray
         Time at the interval's end [s].
+    peak_heave : float or ndarray
+        Largest ``|z|`` over the interval, every simulated step [m].
     Hs, Tp : float or ndarray
         The episode's sea state: significant wave height [m] and peak period [s] (of a
         regular sea: its wave height and period).
@@ -99,6 +102,7 @@ def interval_outcome(
     info["Hs"] = Hs
     info["Tp"] = Tp
     info["position"] = series[POSITION]
+    info["peak_heave"] = peak_heave
     info["dc_voltage"] = series[DC_VOLTAGE]
     return load_energy * reward_scale, info
 
@@ -160,6 +164,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     ``"emf_work"``, ``"extra_work"``; 0 at reset), ``"mean_load_power"`` and
     ``"mean_mechanical_power"`` in W (0 at reset), ``"resistance"`` in ohm (the warm-up
     resistance at reset), ``"position"`` (heave at the interval's end) in m,
+    ``"peak_heave"`` (the largest ``|z|`` over every simulated step of the interval; at
+    reset ``|z|``) in m,
     ``"dc_voltage"`` (at the interval's end) in V, ``"time"`` in s, and the episode's sea
     state as ``"Hs"`` [m] and ``"Tp"`` [s] (a regular sea: its wave height and period;
     the sea state itself is ``env.current_sea_state``).
@@ -366,7 +372,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self.elapsed_steps = 0
         _, info = interval_outcome(
             [0.0] * len(WORK_TERMS), sim.last_series.tolist(), r_warm, sim.time,
-            sea.Hs, sea.Tp, self.ctrl_dt, self.reward_scale,
+            abs(float(sim.last_series[POSITION])), sea.Hs, sea.Tp, self.ctrl_dt,
+            self.reward_scale,
         )  # fmt: skip
         return self._obs.copy(), info
 
@@ -418,8 +425,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         sea = self.current_sea_state
         assert sea is not None
         reward, info = interval_outcome(
-            interval.work.tolist(), series.tolist(), resistance, sim.time, sea.Hs, sea.Tp,
-            self.ctrl_dt, self.reward_scale,
+            interval.work.tolist(), series.tolist(), resistance, sim.time,
+            interval.peak_heave, sea.Hs, sea.Tp, self.ctrl_dt, self.reward_scale,
         )  # fmt: skip
         if self.render_mode is not None:
             self._frames.append(

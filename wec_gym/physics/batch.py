@@ -53,12 +53,13 @@ FloatArray = NDArray[np.float64]
 def plant_control_interval(
     i, mechanical, electrical, work, model, excitation_t0, excitation_h, excitation_value,
     excitation_slope, elevation_t0, elevation_h, elevation_value, elevation_slope,
-    step_index, dt, n_steps, resistance, last_series, last_work, work_delta,
+    step_index, dt, n_steps, resistance, last_series, last_work, work_delta, peak_heave,
 ):  # pragma: no cover - jit  # fmt: skip
     """One control interval of plant ``i`` of a batch (the arrays of
     :meth:`PlantBatch.kernel_arguments`, row ``i``): :func:`control_interval` on the
     row's state and tables at ``resistance[i]`` [ohm]; returns the wave elevation at the
-    interval's end [m]."""
+    interval's end [m] and leaves the interval's largest ``|z|`` [m] in
+    ``peak_heave[i]``."""
     state = PlantState(mechanical[i], electrical[i], work[i])
     excitation = SignalTable(
         excitation_t0[i], excitation_h[i], excitation_value[i], excitation_slope[i]
@@ -66,7 +67,10 @@ def plant_control_interval(
     elevation = SignalTable(
         elevation_t0[i], elevation_h[i], elevation_value[i], elevation_slope[i]
     )
-    last = Recording(n_steps, 0, last_series[i : i + 1], last_work[i : i + 1])
+    peak_heave[i] = abs(mechanical[i, 0])
+    last = Recording(
+        n_steps, 0, last_series[i : i + 1], last_work[i : i + 1], peak_heave[i : i + 1]
+    )
     return control_interval(
         state, model, excitation, elevation, step_index[i], dt, n_steps,
         resistance[i : i + 1], last, work_delta[i],
@@ -77,6 +81,7 @@ def _control_intervals(
     advance, eta, mechanical, electrical, work, model, excitation_t0, excitation_h,
     excitation_value, excitation_slope, elevation_t0, elevation_h, elevation_value,
     elevation_slope, step_index, dt, n_steps, resistance, last_series, last_work, work_delta,
+    peak_heave,
 ):  # pragma: no cover - jit  # fmt: skip
     """:func:`plant_control_interval` for every plant with ``advance[i]``; the elevation
     at each interval's end goes to ``eta[i]`` [m]."""
@@ -86,7 +91,7 @@ def _control_intervals(
                 i, mechanical, electrical, work, model, excitation_t0, excitation_h,
                 excitation_value, excitation_slope, elevation_t0, elevation_h,
                 elevation_value, elevation_slope, step_index, dt, n_steps, resistance,
-                last_series, last_work, work_delta,
+                last_series, last_work, work_delta, peak_heave,
             )  # fmt: skip
 
 
@@ -132,6 +137,8 @@ class PlantBatch:
         :data:`SERIES` after each plant's last step.
     work_delta : ndarray, shape (n_plants, N_WORK)
         Work integrals of each plant's last interval [J].
+    peak_heave : ndarray, shape (n_plants,)
+        Largest ``|z|`` over each plant's last interval, every step [m].
     eta : ndarray, shape (n_plants,)
         Wave elevation at each plant's last interval's end [m].
     step_index : ndarray of int64, shape (n_plants,)
@@ -154,6 +161,7 @@ class PlantBatch:
         self.dt = 0.0
         self.last_series = np.zeros((n, N_SERIES))
         self.last_work = np.zeros((n, N_WORK))
+        self.peak_heave = np.zeros(n)
         self.work_delta = np.zeros((n, N_WORK))
         self.eta = np.zeros(n)
         self.step_index = np.zeros(n, dtype=np.int64)
@@ -272,6 +280,7 @@ class PlantBatch:
         interval = simulator.run_interval(n_steps, resistance)
         self.load(i, simulator)
         self.work_delta[i] = interval.work
+        self.peak_heave[i] = interval.peak_heave
         self.eta[i] = interval.eta
         self.resistance[i] = resistance
         return interval
@@ -279,7 +288,7 @@ class PlantBatch:
     # ---------------------------------------------------------------- stepping
     def kernel_arguments(self) -> tuple[Any, ...]:
         """The batch's arrays in the order :func:`plant_control_interval` takes them after
-        ``i`` (from ``mechanical`` to ``work_delta``, with ``dt`` and ``n_steps`` left as
+        ``i`` (from ``mechanical`` to ``peak_heave``, with ``dt`` and ``n_steps`` left as
         ``None`` for the caller to fill in)."""
         if self.model is None:
             raise RuntimeError("load every plant before stepping the batch")
@@ -289,7 +298,7 @@ class PlantBatch:
             t["excitation_t0"], t["excitation_h"], t["excitation_value"], t["excitation_slope"],
             t["elevation_t0"], t["elevation_h"], t["elevation_value"], t["elevation_slope"],
             self.step_index, None, None, self.resistance, self.last_series, self.last_work,
-            self.work_delta,
+            self.work_delta, self.peak_heave,
         )  # fmt: skip
 
     def commit(self, advanced: NDArray[np.bool_], n_steps: int) -> None:

@@ -301,6 +301,7 @@ def wave_to_wire_run(
     motion_z, motion_v = motion.position, motion.velocity
     out_state, out_work = record.series, record.work
     record_every = record.every
+    peak_heave = record.peak_heave
     n = ss_b.shape[0]
     prescribed = motion_z.shape[0] > 0
     inertia, stiffness, damping = mech.inertia, mech.hydrostatic_stiffness, pto.damping
@@ -509,6 +510,8 @@ def wave_to_wire_run(
             for k in range(3):
                 work[EMF_WORK] -= (lam_end[k] - lam0[k]) * i_use[k]
                 lam0[k] = lam_end[k]
+        if abs(z) > peak_heave[0]:
+            peak_heave[0] = abs(z)
         if (step + 1) % record_every == 0:
             f_pto = -damping * v
             if generator:
@@ -649,7 +652,7 @@ def control_interval(
     no_motion = np.zeros(0)
     wave_to_wire_run(
         state, model, excitation, PrescribedMotionTable(no_motion, no_motion), step0, dt,
-        n_steps, resistance, Recording(n_steps, 0, last.series, last.work),
+        n_steps, resistance, Recording(n_steps, 0, last.series, last.work, last.peak_heave),
     )  # fmt: skip
     for k in range(work.shape[0]):
         work_delta[k] = work[k] - work_delta[k]

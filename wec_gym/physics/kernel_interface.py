@@ -322,19 +322,24 @@ class Recording(NamedTuple):
         Recorded :data:`SERIES`.
     work : ndarray, shape (n_rec, N_WORK)
         Recorded cumulative work integrals [J].
+    peak_heave : ndarray, shape (1,)
+        The largest ``|z|`` [m] after any step the kernel ran with this recording, kept
+        at every step whether or not it records (the caller sets its start value).
     """
 
     every: int
     start: int
     series: FloatArray
     work: FloatArray
+    peak_heave: FloatArray
 
     @classmethod
     def rows(cls, n_rows: int, every: int, start: int = 0) -> Recording:
         """A zeroed recording of ``n_rows`` rows."""
         return cls(
-            int(every), int(start), np.zeros((n_rows, N_SERIES)), np.zeros((n_rows, N_WORK))
-        )
+            int(every), int(start), np.zeros((n_rows, N_SERIES)), np.zeros((n_rows, N_WORK)),
+            np.zeros(1),
+        )  # fmt: skip
 
 
 def compiled_entry(function: Callable[..., Any], *arguments: Any) -> Callable[..., Any]:

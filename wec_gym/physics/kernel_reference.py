@@ -123,7 +123,7 @@ def wave_to_wire_run_reference(
     load_kind, cap, source, ac_factor = load
     ss_a, ss_b, ss_c = radiation
     motion_z, motion_v = motion
-    record_every, row, out_state, out_work = record
+    record_every, row, out_state, out_work, peak_heave = record
     a_matrix = np.diag(ss_a[1]) + np.diag(ss_a[0, 1:], -1) + np.diag(ss_a[2, :-1], 1)
     prescribed = motion_z.size > 0
     generator = pto.has_generator
@@ -275,6 +275,7 @@ def wave_to_wire_run_reference(
             lam_new = flux(z)
             work[EMF_WORK] -= (lam_new - lam0) @ i_use
             lam0 = lam_new
+        peak_heave[0] = max(peak_heave[0], abs(z))
         if (step + 1) % record_every == 0:
             g_end = grad(z, gen)
             v_dc = i_dc = p_load = 0.0
@@ -318,7 +319,7 @@ def control_interval_reference(
     before = state.work.copy()
     wave_to_wire_run_reference(
         state, model, excitation, PrescribedMotionTable.none(), step0, dt, n_steps, resistance,
-        Recording(n_steps, 0, last.series, last.work),
+        Recording(n_steps, 0, last.series, last.work, last.peak_heave),
     )  # fmt: skip
     work_delta[:] = state.work - before
     return float(HermiteTable(*elevation)((step0 + n_steps) * dt))

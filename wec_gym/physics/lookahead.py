@@ -57,7 +57,7 @@ def _refine_plan(
     trial = PlantState(np.empty(n_mech), np.empty(n_elec), np.empty(N_WORK))
     no_motion = np.zeros(0)
     motion = PrescribedMotionTable(no_motion, no_motion)
-    record = Recording(n, 0, np.empty((1, N_SERIES)), np.empty((1, N_WORK)))
+    record = Recording(n, 0, np.empty((1, N_SERIES)), np.empty((1, N_WORK)), np.zeros(1))
     resistance = np.empty(1)
     energy0 = state.work[LOAD_ENERGY]
 

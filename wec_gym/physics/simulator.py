@@ -26,6 +26,7 @@ from .config import GeneratorPTO, WECConfig
 from .kernel import control_interval, heave_run_convolution, wave_to_wire_run
 from .kernel_interface import (
     DC_VOLTAGE,
+    HEAVE,
     LOAD_RESISTANCE,
     N_SERIES,
     N_WORK,
@@ -224,11 +225,14 @@ class Interval(NamedTuple):
         :data:`SERIES` at the interval's end (units as in ``SimulationResult``).
     eta : float
         Wave elevation at the buoy axis at the interval's end [m].
+    peak_heave : float
+        Largest ``|z|`` over the interval, its start and every step included [m].
     """
 
     work: FloatArray
     series: FloatArray
     eta: float
+    peak_heave: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -503,7 +507,9 @@ class Simulator:
             )
         self._ensure_tabulated(n_steps)
         if record is None:
-            record = Recording(n_steps, 0, self._last.series, self._last.work)
+            record = Recording(
+                n_steps, 0, self._last.series, self._last.work, self._last.peak_heave
+            )
         elif not (
             record.every >= 1
             and record.start >= 0
@@ -554,6 +560,7 @@ class Simulator:
             )
         self._ensure_tabulated(n_steps)
         self._resistance[0] = resistance
+        self._last.peak_heave[0] = abs(self.plant_state.mechanical[HEAVE])
         arguments = (
             self.plant_state, self.model, self._excitation_table, self._elevation_table,
             self.step_index, self.dt, n_steps, self._resistance, self._last, self._work_delta,
@@ -563,7 +570,9 @@ class Simulator:
         eta = self._interval_entry(*arguments)
         self._commit(n_steps)
         self._state_current = True
-        return Interval(self._work_delta, self._last.series[0], eta)
+        return Interval(
+            self._work_delta, self._last.series[0], eta, float(self._last.peak_heave[0])
+        )
 
 
 _NO_MOTION = PrescribedMotionTable.none()
