@@ -223,7 +223,8 @@ class WaveToWireEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
       registration's limit of 1200 steps, 600 s at ``ctrl_dt`` 0.5 s, and
       ``wec-gym train`` added its own); ``reset(options={"sea_state": ...})`` chooses
       the episode's sea state (v0 ignored options); ``info`` holds numbers only, the
-      same keys at reset and step (the sea state as ``"Hs"`` and ``"Tp"``), so that
+      same keys at reset and step (the sea state as ``"Hs"`` and ``"Tp"``; the
+      interval's largest heave over every step as ``"peak_heave"``), so that
       Minari's ``DataCollector`` and Gymnasium's vector envs take it. The dynamics of v0
       as last released, the switching-energy accounting of the diode bridge included,
       are unchanged: a test pins the returns of fixed seeds and actions.
