@@ -68,7 +68,8 @@ from typing import Any  # noqa: E402
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
-from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecNormalize  # noqa: E402
+from bench_training import TimedVecEnv  # noqa: E402  (this folder's training benchmark)
+from stable_baselines3.common.vec_env import VecNormalize  # noqa: E402
 
 import wec_gym  # noqa: E402, F401  (registers the env)
 from training.train import load_hyperparams, parse_policy_kwargs  # noqa: E402
@@ -78,26 +79,6 @@ ALGOS = ("sb3-sac", "sbx-sac", "sbx-tqc", "sbx-crossq")
 EVAL_SEEDS = (1000, 1001, 1002)
 SEA = "seed-irregular"
 HAS_SBX = importlib.util.find_spec("sbx") is not None
-
-
-class TimedVecEnv(VecEnvWrapper):
-    """Adds the wall time of the wrapped vector env's step and reset to ``total`` [s]."""
-
-    def __init__(self, venv: VecEnv) -> None:
-        super().__init__(venv)
-        self.total = 0.0
-
-    def reset(self) -> Any:
-        t = time.perf_counter()
-        out = self.venv.reset()
-        self.total += time.perf_counter() - t
-        return out
-
-    def step_wait(self) -> Any:
-        t = time.perf_counter()
-        out = self.venv.step_wait()
-        self.total += time.perf_counter() - t
-        return out
 
 
 class NormalizedPolicy:

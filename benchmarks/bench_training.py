@@ -32,7 +32,7 @@ import torch
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 import wec_gym  # noqa: F401  (registers the env)
-from training.train import load_hyperparams, parse_policy_kwargs
+from training.train import load_hyperparams, parse_policy_kwargs, training_envs
 
 ENV_ID = "wec_gym/WaveToWire-v1"
 ENV_KWARGS = {
@@ -62,22 +62,11 @@ class TimedVecEnv(VecEnvWrapper):
 
 
 def make_venv(kind: str, n_envs: int, sim_dt: float) -> VecEnv:
-    """The ``n_envs`` training envs, as ``wec-gym train`` makes them for ``kind``."""
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
-
+    """The ``n_envs`` training envs, made by ``wec-gym train``'s own code for ``kind``."""
     from wec_gym.envs import EnvConfig
-    from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
 
-    kwargs = {**ENV_KWARGS, "sim_dt": sim_dt}
-    if kind == "dummy":
-        return make_vec_env(
-            ENV_ID, n_envs=n_envs, seed=0, vec_env_cls=DummyVecEnv, env_kwargs=kwargs
-        )
-    env_config = EnvConfig(**kwargs)  # type: ignore[arg-type]
-    venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
-    venv.seed(0)
-    return venv
+    env_config = EnvConfig(**{**ENV_KWARGS, "sim_dt": sim_dt})  # type: ignore[arg-type]
+    return training_envs(ENV_ID, env_config, n_envs, 0, kind)  # type: ignore[no-any-return]
 
 
 def measure(algo: str, kind: str, steps: int, sim_dt: float = 1e-3) -> tuple[float, float]:

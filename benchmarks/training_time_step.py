@@ -54,17 +54,25 @@ def _train(sim_dt: float, seed: int, timesteps: int, runs: Path) -> dict[str, An
     return {"sim_dt": sim_dt, "seed": seed, "run_dir": str(run_dir), "train_wall_s": wall}
 
 
-def _score(row: dict[str, Any], oracle_resistance: float) -> dict[str, Any]:
+def _oracle_power(oracle_resistance: float) -> np.ndarray:
+    """Mean load power [W] of the oracle's constant resistance on each evaluation seed,
+    on the validated 1 ms plant: the same for every run, so computed once."""
     from agents.baselines import ConstantLoadAgent
+    from wec_gym.envs import EnvConfig
+    from wec_gym.evaluation import evaluate
+
+    plant = EnvConfig(**ENV_KWARGS)
+    return evaluate(ConstantLoadAgent(oracle_resistance, plant), plant, EVAL_SEEDS).mean_load_power
+
+
+def _score(row: dict[str, Any], oracle_power: np.ndarray) -> dict[str, Any]:
     from agents.policies import load_policy
     from wec_gym.envs import EnvConfig
     from wec_gym.evaluation import evaluate
 
     plant = EnvConfig(**ENV_KWARGS)  # the validated 1 ms plant
     policy = load_policy(Path(row["run_dir"]) / "model.zip")
-    power = evaluate(policy, plant, EVAL_SEEDS).mean_load_power
-    oracle = evaluate(ConstantLoadAgent(oracle_resistance, plant), plant, EVAL_SEEDS)
-    ratio = power / oracle.mean_load_power
+    ratio = evaluate(policy, plant, EVAL_SEEDS).mean_load_power / oracle_power
     return {**row, "ratio": ratio.tolist(), "mean_ratio": float(np.mean(ratio))}
 
 
@@ -87,10 +95,12 @@ def main() -> None:
         (dt, s) for dt in SIM_DTS for s in args.seeds
         if json.dumps([dt, s, args.timesteps]) not in done
     ]  # fmt: skip
+    oracle_power = _oracle_power(oracle_resistance) if todo else None
     with ProcessPoolExecutor(args.workers) as pool:
         futures = [pool.submit(_train, dt, s, args.timesteps, args.runs) for dt, s in todo]
         for (dt, s), future in zip(todo, futures, strict=True):
-            row = _score(future.result(), oracle_resistance)
+            assert oracle_power is not None
+            row = _score(future.result(), oracle_power)
             row["key"] = json.dumps([dt, s, args.timesteps])
             done[row["key"]] = row
             journal.append(row)

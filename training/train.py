@@ -282,6 +282,42 @@ def save_checkpoint(model: Any, run_dir: Path, curve: list[dict[str, float]]) ->
     tmp.replace(folder / "state.json")
 
 
+def training_envs(
+    env_id: str, env_config: EnvConfig, n_envs: int, seed: int, vec_env: str = "batched"
+) -> Any:
+    """The ``n_envs`` training envs of :func:`train`, as a stable-baselines3 ``VecEnv``.
+
+    Parameters
+    ----------
+    env_id : str
+        Gymnasium id of the env (the ``"dummy"`` envs are made from it).
+    env_config : EnvConfig
+        The training env's configuration.
+    n_envs : int
+        Sub-envs.
+    seed : int
+        Sub-env ``i`` draws its waves from seed ``seed + i``.
+    vec_env : {"batched", "dummy"}
+        One :class:`~wec_gym.envs.sb3_vec_env.WaveToWireVecEnv` under ``VecMonitor``, or
+        stable-baselines3's ``DummyVecEnv`` of monitored single envs (the same numbers).
+    """
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
+
+    if vec_env not in VEC_ENVS:
+        raise ValueError(f"vec_env must be one of {VEC_ENVS}; got {vec_env!r}")
+    if vec_env == "dummy":
+        return make_vec_env(
+            env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
+            env_kwargs=env_config.kwargs(),
+        )  # fmt: skip
+    from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
+
+    venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
+    venv.seed(seed)
+    return venv
+
+
 def train(
     algo: str,
     env_id: str = "wec_gym/WaveToWire-v1",
@@ -362,8 +398,7 @@ def train(
     Path
         The run directory.
     """
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
     if vec_env not in VEC_ENVS:
         raise ValueError(f"vec_env must be one of {VEC_ENVS}; got {vec_env!r}")
@@ -444,17 +479,7 @@ def train(
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
 
-    venv: VecEnv
-    if vec_env == "batched":
-        from wec_gym.envs.sb3_vec_env import WaveToWireVecEnv
-
-        venv = VecMonitor(WaveToWireVecEnv(num_envs=n_envs, env_config=env_config))
-        venv.seed(seed)
-    else:
-        venv = make_vec_env(
-            env_id, n_envs=n_envs, seed=seed, vec_env_cls=DummyVecEnv,
-            env_kwargs={**(spec.kwargs or {}), **env_kwargs},
-        )  # fmt: skip
+    venv = training_envs(env_id, env_config, n_envs, seed, vec_env)
     cls = _algorithm_class(algo)
     curve: list[dict[str, float]] = []
     tensorboard = _tensorboard_dir(run_dir)
