@@ -32,6 +32,8 @@ from numpy.typing import NDArray
 
 from wec_gym.envs import EnvConfig
 
+from .residual import ResidualLaw
+
 __all__ = [
     "ALGORITHMS",
     "CONFIG_FILE",
@@ -167,6 +169,10 @@ class RLPolicy:
         The run directory it was loaded from.
     metadata : dict, optional
         The rest of ``config.json`` (hyperparameters, seed, timesteps, versions).
+    residual : ResidualLaw, optional
+        For a residual policy (:mod:`agents.residual`): the law whose action the model
+        corrects; the model then sees the observation with the law's features appended,
+        and ``state`` carries the law's memory with the model's.
 
     Attributes
     ----------
@@ -187,6 +193,7 @@ class RLPolicy:
         normalization: ObservationNormalization | None = None,
         run_dir: Path | None = None,
         metadata: dict[str, Any] | None = None,
+        residual: ResidualLaw | None = None,
     ) -> None:
         if not isinstance(env_config, EnvConfig):
             raise TypeError(f"env_config must be an EnvConfig; got {type(env_config).__name__}")
@@ -202,19 +209,26 @@ class RLPolicy:
         self.run_dir = run_dir
         self.metadata = dict(metadata or {})
         self.recurrent = algo in RECURRENT
+        if residual is not None and not isinstance(residual, ResidualLaw):
+            raise TypeError(f"residual must be a ResidualLaw or None; got {residual!r}")
+        self.residual = residual
+        extra = 0 if residual is None else residual.n_features
         layout_size = env_config.observation_layout.size
         shape = getattr(getattr(model, "observation_space", None), "shape", None)
-        size = int(shape[0]) if shape else layout_size
-        if size not in (layout_size, layout_size + 2):
+        size = int(shape[0]) if shape else layout_size + extra
+        if size - extra not in (layout_size, layout_size + 2):
+            with_law = f", plus {extra} features of the residual law" if extra else ""
             raise ValueError(
                 f"the model observes {size} entries, but env_config's observation layout has "
-                f"{layout_size} ({layout_size + 2} with the sea state appended)"
+                f"{layout_size} ({layout_size + 2} with the sea state appended){with_law}"
             )
         if normalization is not None and normalization.size != size:
             raise ValueError(
                 f"normalization has {normalization.size} entries, the model observes {size}"
             )
-        self.observes_sea_state = size == layout_size + 2
+        self.observes_sea_state = size - extra == layout_size + 2
+        if self.observes_sea_state and residual is not None:
+            raise ValueError("a residual policy cannot also observe the true sea state")
 
     def __repr__(self) -> str:
         return f"RLPolicy(name={self.name!r}, algo={self.algo!r}, run_dir={self.run_dir!r})"
@@ -262,7 +276,19 @@ class RLPolicy:
         state : object
             The LSTM state for the next call (recurrent), else ``state``.
         """
-        obs = self.normalize(observation)
+        if self.residual is not None:
+            return self._predict_residual(observation, state, episode_start, deterministic)
+        return self._predict_model(
+            self.normalize(observation), state, episode_start, deterministic
+        )
+
+    def _predict_model(
+        self,
+        obs: NDArray[np.float32],
+        state: Any,
+        episode_start: NDArray[np.bool_] | None,
+        deterministic: bool,
+    ) -> tuple[NDArray[np.float32], Any]:
         if self.recurrent:
             if episode_start is None:
                 n = 1 if obs.ndim == 1 else obs.shape[0]
@@ -273,6 +299,39 @@ class RLPolicy:
         else:
             action, _ = self.model.predict(obs, deterministic=deterministic)
         return np.asarray(action, dtype=np.float32), state
+
+    def _predict_residual(
+        self,
+        observation: NDArray[Any],
+        state: Any,
+        episode_start: NDArray[np.bool_] | None,
+        deterministic: bool,
+    ) -> tuple[NDArray[np.float32], Any]:
+        """The law's action plus the model's correction; ``state`` is ``(law memories,
+        model state)``."""
+        assert self.residual is not None
+        obs = np.asarray(observation, dtype=np.float32)
+        if obs.ndim not in (1, 2):
+            raise ValueError(
+                "observation must be one observation (1-D) or a batch (2-D); got shape "
+                f"{obs.shape}"
+            )
+        rows = obs[None, :] if obs.ndim == 1 else obs
+        if state is None:
+            memories, model_state = None, None
+        elif isinstance(state, tuple) and len(state) == 2:
+            memories, model_state = state
+        else:
+            raise ValueError(
+                "state must be None or the state of the previous predict call, (law "
+                f"memories, model state); got {type(state).__name__}"
+            )
+        augmented, base_action, memories = self.residual.observe(rows, memories, episode_start)
+        correction, model_state = self._predict_model(
+            self.normalize(augmented), model_state, episode_start, deterministic
+        )
+        action = self.residual.compose(base_action, correction)
+        return (action[0] if obs.ndim == 1 else action), (memories, model_state)
 
 
 def _read_config(run_dir: Path) -> dict[str, Any]:
@@ -368,6 +427,7 @@ def load_policy(path: str | Path, *, name: str | None = None, device: str = "cpu
     )
     metadata = {k: v for k, v in config.items() if k != "env_config"}
     metadata["model_file"] = model_path.name
+    residual = config.get("residual")
     return RLPolicy(
         model,
         env_config,
@@ -376,4 +436,5 @@ def load_policy(path: str | Path, *, name: str | None = None, device: str = "cpu
         normalization=normalization,
         run_dir=run_dir,
         metadata=metadata,
+        residual=None if residual is None else ResidualLaw.from_dict(residual, env_config),
     )

@@ -149,6 +149,7 @@ def _make_callback(
     checkpoint_freq: int,
     curve: list[dict[str, float]],
     on_evaluation: EvaluationHook | None = None,
+    residual: Any = None,
 ) -> Any:
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -167,7 +168,9 @@ def _make_callback(
             n = self.model.num_timesteps
             if n - self.last_eval >= eval_freq:
                 self.last_eval = n
-                _evaluate_and_keep(algo, self.model, run_dir, env_config, eval_seeds, curve, self)
+                _evaluate_and_keep(
+                    algo, self.model, run_dir, env_config, eval_seeds, curve, self, residual
+                )
                 if on_evaluation is not None:
                     self.last_checkpoint = n
                     save_checkpoint(self.model, run_dir, curve)
@@ -188,8 +191,10 @@ def _evaluate_and_keep(
     eval_seeds: Sequence[int],
     curve: list[dict[str, float]],
     callback: Any,
+    residual: Any = None,
 ) -> None:
     from agents.policies import ObservationNormalization, RLPolicy
+    from agents.residual import ResidualLaw
 
     venv = model.get_env()
     normaliser = venv if hasattr(venv, "obs_rms") else None
@@ -197,6 +202,7 @@ def _evaluate_and_keep(
         model, env_config, algo=algo, name=run_dir.name,
         normalization=ObservationNormalization.from_vec_normalize(normaliser)
         if normaliser is not None else None,
+        residual=None if residual is None else ResidualLaw.from_dict(residual, env_config),
     )  # fmt: skip
     if callback.validation is None:
         from .validation import ValidationSet
@@ -431,6 +437,8 @@ def train(
     for key in ("frame_stack", "env_wrapper"):
         if hp.pop(key, None) is not None:
             raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
+    residual = hp.pop("residual", None)  # a law the policy corrects (agents.residual)
+    reward_per_sea_state = bool(hp.pop("reward_per_sea_state", False))
     hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
     spec = gym.spec(env_id)
     task = hp.pop("env_kwargs", None) or {}  # the YAML's task, as rl_zoo3 reads it
@@ -457,6 +465,7 @@ def train(
         "package_version": wec_gym.__version__,
         "git_commit": _git_commit(),
         "command": command,
+        "reward_per_sea_state": reward_per_sea_state,
     }
     checkpoint = run_dir / "checkpoints"
     if resume:
@@ -464,6 +473,7 @@ def train(
             raise FileNotFoundError(f"run_dir {str(run_dir)!r} has no checkpoint to resume from")
         recorded = json.loads((run_dir / "config.json").read_text())
         config["command"] = recorded.get("command", command)
+        residual = recorded.get("residual")  # the law as tuned when the run began
         for key in ("algo", "env_id", "env_config", "seed"):
             if recorded[key] != config[key]:
                 raise ValueError(
@@ -476,10 +486,21 @@ def train(
             f"run_dir {str(run_dir)!r} is not empty: pass resume=True (--resume) to continue "
             "it, or another run_dir"
         )
+    if residual is not None:
+        from .vec_wrappers import ResidualVecEnv, residual_law
+
+        law = residual_law(residual, env_config, eval_config)
+        config["residual"] = residual = law.to_dict()
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
 
     venv = training_envs(env_id, env_config, n_envs, seed, vec_env)
+    if residual is not None:
+        venv = ResidualVecEnv(venv, law)
+    if reward_per_sea_state:
+        from .vec_wrappers import SeaStateRewardScale
+
+        venv = SeaStateRewardScale(venv)
     cls = _algorithm_class(algo)
     curve: list[dict[str, float]] = []
     tensorboard = _tensorboard_dir(run_dir)
@@ -496,7 +517,15 @@ def train(
             venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
         model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
     callback = _make_callback(
-        algo, run_dir, eval_config, eval_seeds, eval_freq, checkpoint_freq, curve, on_evaluation
+        algo,
+        run_dir,
+        eval_config,
+        eval_seeds,
+        eval_freq,
+        checkpoint_freq,
+        curve,
+        on_evaluation,
+        residual,
     )
     remaining = budget - int(model.num_timesteps)
     try:
@@ -510,7 +539,9 @@ def train(
         raise
     final_evaluation = not curve or curve[-1]["timesteps"] < model.num_timesteps
     if final_evaluation:
-        _evaluate_and_keep(algo, model, run_dir, eval_config, eval_seeds, curve, callback)
+        _evaluate_and_keep(
+            algo, model, run_dir, eval_config, eval_seeds, curve, callback, residual
+        )
     save_checkpoint(model, run_dir, curve)
     if final_evaluation and on_evaluation is not None:
         on_evaluation(curve[-1], checkpoint)
