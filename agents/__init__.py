@@ -17,7 +17,9 @@ from .baselines import (
     tune_switching_agent,
 )
 from .policies import ObservationNormalization, RLPolicy, load_policy
+from .predictive import ForecastObservation, PredictiveAgent
 from .preview import PreviewAgent, PreviewObservation
+from .residual import ResidualLaw
 from .suite import default_controllers
 from .wave_by_wave import (
     EstimatedLawMemory,
@@ -37,11 +39,14 @@ __all__ = [
     "EstimatedSeaStateAgent",
     "EstimatedWaveByWaveAgent",
     "EstimatorMemory",
+    "ForecastObservation",
     "ObservationNormalization",
     "OptimalResistanceTable",
+    "PredictiveAgent",
     "PreviewAgent",
     "PreviewObservation",
     "RLPolicy",
+    "ResidualLaw",
     "SeaStateEstimator",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",

@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from wec_gym.envs import EnvConfig, WaveToWireEnv, action_to_resistance
 from wec_gym.physics.checks import require_in_range, require_integer, steps_per_interval
+from wec_gym.physics.kernel_interface import SignalTable
 from wec_gym.physics.lookahead import refine_plan
 
 from .base import BatchPredictor
@@ -194,10 +195,20 @@ class PreviewObservation(gym.Wrapper[NDArray[np.float32], Any, NDArray[np.float3
                 f"the look-ahead runs past the tabulated wave (t_end = {table.t_end:g} s)"
             )
         self.plan_energy = refine_plan(
-            sim.plant_state, sim.model, table.kernel_table(), step0, dt, n, plan,
-            self.resistances, sweeps,
+            sim.plant_state, sim.model, self.planning_excitation(step0 * dt, n * plan.size * dt),
+            step0, dt, n, plan, self.resistances, sweeps,
         )  # fmt: skip
         return np.append(obs, np.float32(self._first_action()))
+
+    def planning_excitation(self, now: float, horizon: float) -> SignalTable:
+        """The excitation force the plan is judged on, over ``[now, now + horizon]`` [s].
+
+        Here the true future one, the wave the episode will meet (clairvoyance);
+        :class:`~agents.predictive.ForecastObservation` puts a forecast in its place.
+        """
+        sim = self.plant.simulator
+        assert sim is not None
+        return sim.excitation.kernel_table()
 
     def _first_action(self) -> float:
         if self._plan.size == 0:

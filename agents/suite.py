@@ -41,6 +41,7 @@ from .wave_by_wave import EstimatedWaveByWaveAgent, WaveByWaveFactory, WaveByWav
 
 __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
+    "PREDICTIVE",
     "PREVIEW",
     "PREVIEW_SETTINGS",
     "QUICK_PREVIEW",
@@ -75,6 +76,8 @@ SWITCHING_TUNED = "switching-tuned"
 WAVE_BY_WAVE_ESTIMATED = "wave-by-wave-estimated"
 
 
+#: Name of the predictive controller (:class:`~agents.predictive.PredictiveAgent`).
+PREDICTIVE = "predictive"
 #: Name of the clairvoyant preview reference with :data:`PREVIEW_SETTINGS` among the
 #: controllers; other settings give other names (:func:`preview_name`).
 PREVIEW = "preview"
@@ -205,6 +208,7 @@ def default_controllers(
     table: OptimalResistanceTable | None = None,
     preview: Mapping[str, Any] | None = None,
     baselines: bool = True,
+    predictive: Mapping[str, Any] | None = None,
 ) -> dict[str, LabelledController]:
     """The benchmark's baselines and the given trained policies, by name, with labels.
 
@@ -259,6 +263,11 @@ def default_controllers(
         :func:`wec_gym.benchmark.run`. Default: none.
     baselines : bool
         Include the baselines; ``False`` leaves the policies and the preview only.
+    predictive : mapping, optional
+        Settings of :class:`~agents.predictive.PredictiveAgent` (``{}`` for its
+        defaults), added as :data:`PREDICTIVE` (observer track, no tuning): the
+        preview's plan search on an autoregressive forecast of the excitation force
+        made from its past. Default: none (it costs about as much as the preview).
 
     Returns
     -------
@@ -376,6 +385,22 @@ def default_controllers(
             functools.partial(PreviewAgent, **preview), "clairvoyant", "none",
             "knows the future wave and the plant's state; applies the first resistance of "
             f"the best plan found by looking ahead on copies of the plant ({settings})",
+        )  # fmt: skip
+    if predictive is not None:
+        if not isinstance(predictive, Mapping):
+            raise TypeError(
+                f"predictive must be a mapping of PredictiveAgent settings or None; got "
+                f"{type(predictive).__name__}"
+            )
+        from .predictive import PredictiveAgent
+
+        chosen = PredictiveAgent(**predictive).settings  # checks the settings now
+        controllers[PREDICTIVE] = LabelledController(
+            functools.partial(PredictiveAgent, **predictive), "observer", "none",
+            "the preview's plan search (horizon {horizon:g} s, {candidates} candidates) on an "
+            "AR({order}) forecast of the excitation force, fitted on its last {fit_window:g} "
+            "s observed with {noise:.0%} error; reads the plant's state as an ideal observer "
+            "would".format(**chosen),
         )  # fmt: skip
     if isinstance(policies, (str, Path)):
         policies = [policies]

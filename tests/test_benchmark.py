@@ -196,7 +196,9 @@ def test_report_files_are_written_and_readable(result, tmp_path):
     # the rows of each table are grouped by track: blind first, clairvoyant last
     table = text.split("### seed-irregular", 1)[1].split("###", 1)[0]
     tracks = [line.split(" | ")[1] for line in table.splitlines() if line.startswith("| ")][1:]
-    assert tracks == sorted(tracks, key=["blind", "told-sea-state", "clairvoyant"].index)
+    assert tracks == sorted(
+        tracks, key=["blind", "observer", "told-sea-state", "clairvoyant"].index
+    )
     assert len(set(tracks)) == 3
     for name in ("ratio_figure", "time_series_figure"):
         assert files[name].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -380,9 +380,13 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_ceiling:
         preview = PREVIEW_SETTINGS if suite is FULL else QUICK_PREVIEW_SETTINGS
     # a clash of names is found before any retraining
+    predictive: dict[str, Any] | None = None if args.no_baselines else {}
     baselines = list(
-        default_controllers(switching=switching, preview=preview, baselines=not args.no_baselines)
-    )
+        default_controllers(
+            switching=switching, preview=preview, baselines=not args.no_baselines,
+            predictive=predictive,
+        )
+    )  # fmt: skip
     taken = set(baselines) | set(policy_rows)
     for name in outside:
         if name in taken:
@@ -431,7 +435,7 @@ def run(args: argparse.Namespace) -> int:
     controllers: dict[str, Any] = dict(
         default_controllers(
             list(policies.values()), switching=switching, preview=preview,
-            baselines=not args.no_baselines,
+            baselines=not args.no_baselines, predictive=predictive,
         )
     )  # fmt: skip
     # the row each policy got (default_controllers keeps a policy's name unless it clashes)

@@ -44,6 +44,13 @@ _TRACK_TEXT = {
         "sees only its own measurements (the env's observations) while it runs",
         "the blind controllers",
     ),
+    "observer": (
+        "Ideal observer",
+        "sees the plant's whole state and the excitation force up to now, as an ideal state "
+        "and excitation-force observer would estimate them from its sensors; nothing of the "
+        "future, nor the sea state",
+        "the ideal-observer controllers",
+    ),
     "told-sea-state": (
         "Told the sea state",
         "is also given the sea state (Hs, Tp, spectrum): in its observation, or in the env "

@@ -81,7 +81,7 @@ __all__ = [
 ]
 
 #: What a controller sees while it runs, from least to most (see the module docstring).
-TRACKS = ("blind", "told-sea-state", "clairvoyant")
+TRACKS = ("blind", "observer", "told-sea-state", "clairvoyant")
 #: What a controller's parameters were fitted to before it runs (see the module docstring).
 TUNINGS = ("per-sea-state", "per-scatter", "none")
 #: Version of the layout of :meth:`BenchmarkResult.to_dict`, its ``"schema_version"``.

@@ -91,8 +91,9 @@ class LabelledController:
         A Predictor, or a factory ``factory(env_config) -> Predictor``.
     track : str
         What it sees while it runs, one of :data:`~wec_gym.benchmark.results.TRACKS`:
-        ``"blind"`` (its own measurements only), ``"told-sea-state"`` or
-        ``"clairvoyant"``.
+        ``"blind"`` (its own measurements only), ``"observer"`` (also the plant's state and
+        the past excitation force, as an ideal observer estimates them),
+        ``"told-sea-state"`` or ``"clairvoyant"``.
     tuning : str
         What its parameters were fitted to, one of
         :data:`~wec_gym.benchmark.results.TUNINGS`: ``"per-sea-state"``,
