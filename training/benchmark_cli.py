@@ -380,7 +380,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_ceiling:
         preview = PREVIEW_SETTINGS if suite is FULL else QUICK_PREVIEW_SETTINGS
     # a clash of names is found before any retraining
-    predictive: dict[str, Any] | None = None if args.no_baselines else {}
+    # the predictive controller looks as far ahead as the suite's ceiling does
+    predictive: dict[str, Any] | None = None
+    if not args.no_baselines:
+        predictive = {
+            "horizon": (PREVIEW_SETTINGS if suite is FULL else QUICK_PREVIEW_SETTINGS)["horizon"]
+        }
     baselines = list(
         default_controllers(
             switching=switching, preview=preview, baselines=not args.no_baselines,

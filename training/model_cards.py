@@ -127,6 +127,7 @@ def model_card(
         f"after a {env['warmup']:g} s warm-up",
         f"- training plant: sim_dt {sim_dt * 1e3:g} ms; held-out evaluations on sim_dt "
         f"{eval_sim_dt * 1e3:g} ms",
+        *_residual_lines(config.get("residual")),
         "",
         "## Training",
         "",
@@ -187,3 +188,18 @@ def write_model_card(
     path = Path(policy_dir) / MODEL_CARD
     path.write_text(model_card(policy_dir, benchmark, name))
     return path
+
+
+def _residual_lines(residual: Any) -> list[str]:
+    """The card's line on the law a residual policy corrects (none for the others)."""
+    if not isinstance(residual, dict):
+        return []
+    settings = ", ".join(
+        f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+        for k, v in residual.items()
+        if k not in ("base", "scale")
+    )
+    return [
+        f"- residual: corrects the `{residual.get('base')}` law ({settings}) by at most "
+        f"{residual.get('scale')} action units (`agents.residual`)"
+    ]
