@@ -22,6 +22,7 @@ CFG = EnvConfig(
 LAW = {"base": "wave-by-wave", "scale": 0.5, "R0": 3.0, "k": 0.9, "phi": -2.4}
 BLIND = {"base": "wave-by-wave-estimated", "scale": 0.5, "min_window": 10.0,
          "update_every": 5.0}  # fmt: skip
+FORECAST = {**LAW, "forecast": {"steps": 4, "order": 8, "window": 60.0, "refit_every": 5.0}}
 
 
 class _Constant:
@@ -74,7 +75,7 @@ def test_the_residual_policy_changes_the_energy_when_it_corrects():
     assert abs(a - b) > 1e-3 * b
 
 
-@pytest.mark.parametrize("spec", [LAW, BLIND], ids=["told", "blind"])
+@pytest.mark.parametrize("spec", [LAW, BLIND, FORECAST], ids=["told", "blind", "forecast"])
 def test_the_features_are_causal(spec):
     """The features of the first k observations do not move when later ones change."""
     law = ResidualLaw.from_dict(spec, CFG)
@@ -115,8 +116,30 @@ def test_the_blind_features_hold_the_running_estimate():
     assert flag == 1.0 and 0.4 < hs < 2.0 and 4.0 < tp < 11.0  # Hs 1 m, Tp 7 s, 20 s seen
 
 
+def test_the_elevation_forecast_predicts_the_coming_wave():
+    """AR(40) on the elevation sampled every 0.5 s, over a 600 s episode: the goodness of
+    fit of the forecast one interval ahead is above 0.98 and two intervals ahead above
+    0.9 (measured 0.996 and 0.985 on this sea and seed), against the elevation that came."""
+    cfg = CFG.replace(episode_duration=600.0)
+    law = ResidualLaw.from_dict({**LAW, "forecast": {"steps": 2}}, cfg)
+    assert law.n_features == 1 + 3
+    env = WaveToWireVecEnv(num_envs=1, env_config=cfg)
+    env.seed(11)
+    obs, memory, forecasts, eta = env.reset(), None, [], []
+    for i in range(1200):
+        aug, _, memory = law.observe(obs, memory, np.array([i == 0]))
+        forecasts.append(aug[0, -3:-1])
+        eta.append(obs[0, 0])
+        obs = env.step(np.zeros((1, 1), np.float32))[0]
+    forecasts, eta = np.array(forecasts), np.array(eta)
+    for lead, floor in ((1, 0.98), (2, 0.9)):
+        predicted, came = forecasts[200:-lead, lead - 1], eta[200 + lead :]
+        fit = 1.0 - np.sum((predicted - came) ** 2) / np.sum((came - came.mean()) ** 2)
+        assert fit > floor, (lead, fit)
+
+
 def test_the_residual_law_round_trips_through_plain_data():
-    for spec in (LAW, BLIND):
+    for spec in (LAW, BLIND, FORECAST):
         law = ResidualLaw.from_dict(spec, CFG)
         again = ResidualLaw.from_dict(json.loads(json.dumps(law.to_dict())), CFG)
         assert again.to_dict() == law.to_dict()

@@ -224,7 +224,7 @@ def _evaluate_and_keep(
         model.save(run_dir / "best_model.zip")
         if normaliser is not None:
             normaliser.save(run_dir / "best_vecnormalize.pkl")
-    if callback.logger is not None:
+    if getattr(callback.model, "_logger", None) is not None:  # none before learning
         callback.logger.record("eval/mean_load_power_W", power)
         callback.logger.record("eval/validation_ratio", row["validation_ratio"])
 
@@ -438,6 +438,7 @@ def train(
         if hp.pop(key, None) is not None:
             raise ValueError(f"hyperparameter {key!r} is not supported by wec-gym train")
     residual = hp.pop("residual", None)  # a law the policy corrects (agents.residual)
+    imitation = hp.pop("imitation", None)  # behaviour cloning first (training.imitation)
     reward_per_sea_state = bool(hp.pop("reward_per_sea_state", False))
     hp["policy_kwargs"] = parse_policy_kwargs(hp.get("policy_kwargs"))
     spec = gym.spec(env_id)
@@ -466,6 +467,7 @@ def train(
         "git_commit": _git_commit(),
         "command": command,
         "reward_per_sea_state": reward_per_sea_state,
+        "imitation": imitation,
     }
     checkpoint = run_dir / "checkpoints"
     if resume:
@@ -486,6 +488,18 @@ def train(
             f"run_dir {str(run_dir)!r} is not empty: pass resume=True (--resume) to continue "
             "it, or another run_dir"
         )
+    if imitation is not None:
+        from .imitation import Imitation
+
+        if residual is None:
+            raise ValueError(
+                "hyperparameter imitation needs a residual law (the student's features and "
+                "the base of its corrections): add a residual entry"
+            )
+        if algo != "ppo":
+            raise ValueError(f"imitation trains PPO students only; got algo {algo!r}")
+        imitation_settings = Imitation.from_dict(imitation)
+        config["imitation"] = imitation_settings.to_dict()
     if residual is not None:
         from .vec_wrappers import ResidualVecEnv, residual_law
 
@@ -516,6 +530,11 @@ def train(
             options = normalize if isinstance(normalize, Mapping) else {}
             venv = VecNormalize(venv, gamma=hp.get("gamma", 0.99), **options)
         model = cls(policy, venv, seed=seed, verbose=0, tensorboard_log=tensorboard, **hp)
+    if imitation is not None and not resume:
+        from .imitation import imitate
+
+        rounds = imitate(model, env_config, law, imitation_settings, seed, progress)
+        (run_dir / "imitation.json").write_text(json.dumps(rounds, indent=2))
     callback = _make_callback(
         algo,
         run_dir,
@@ -527,6 +546,11 @@ def train(
         on_evaluation,
         residual,
     )
+    if imitation is not None and not resume:  # the cloned student is a checkpoint too
+        callback.init_callback(model)
+        _evaluate_and_keep(
+            algo, model, run_dir, eval_config, eval_seeds, curve, callback, residual
+        )
     remaining = budget - int(model.num_timesteps)
     try:
         if remaining > 0:
