@@ -128,6 +128,7 @@ def model_card(
         f"- training plant: sim_dt {sim_dt * 1e3:g} ms; held-out evaluations on sim_dt "
         f"{eval_sim_dt * 1e3:g} ms",
         *_residual_lines(config.get("residual")),
+        *_imitation_lines(config.get("imitation")),
         "",
         "## Training",
         "",
@@ -202,4 +203,16 @@ def _residual_lines(residual: Any) -> list[str]:
     return [
         f"- residual: corrects the `{residual.get('base')}` law ({settings}) by at most "
         f"{residual.get('scale')} action units (`agents.residual`)"
+    ]
+
+
+def _imitation_lines(imitation: Any) -> list[str]:
+    """The card's line on a student's teacher (none for policies trained on reward only)."""
+    if not isinstance(imitation, dict):
+        return []
+    teacher = ", ".join(f"{k} {v}" for k, v in imitation.get("teacher", {}).items())
+    return [
+        f"- teacher: cloned from the clairvoyant preview ({teacher}) by behaviour cloning "
+        f"on {imitation.get('episodes')} episodes and {imitation.get('dagger_rounds')} "
+        "DAgger rounds of as many, then PPO on the reward (`training.imitation`)"
     ]
