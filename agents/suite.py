@@ -37,7 +37,12 @@ from .baselines import (
 )
 from .preview import PreviewAgent
 from .tuning import TUNING_DURATION, TunedFactory
-from .wave_by_wave import EstimatedWaveByWaveAgent, WaveByWaveFactory, WaveByWaveTable
+from .wave_by_wave import (
+    EstimatedWaveByWaveAgent,
+    WaveByWaveFactory,
+    WaveByWaveTable,
+    WaveByWaveTableAgent,
+)
 
 __all__ = [
     "FIXED_SWITCHING_RESISTANCES",
@@ -50,9 +55,11 @@ __all__ = [
     "SWITCHING_TUNED",
     "SWITCHING_TUNING_SEEDS",
     "WAVE_BY_WAVE_ESTIMATED",
+    "WAVE_BY_WAVE_TABLE",
     "SwitchingFactory",
     "default_controllers",
     "preview_name",
+    "wave_by_wave_table_agent",
 ]
 
 #: Wave seeds the switching heuristic is tuned on (training seeds, never evaluated).
@@ -74,6 +81,9 @@ SWITCHING_TUNED = "switching-tuned"
 #: elevation, the law from the shipped wave-by-wave table
 #: (:class:`~agents.wave_by_wave.EstimatedWaveByWaveAgent`).
 WAVE_BY_WAVE_ESTIMATED = "wave-by-wave-estimated"
+#: Name of the wave-by-wave law told the sea state, on the shipped table: the yardstick of
+#: a generalist (one policy for every sea state).
+WAVE_BY_WAVE_TABLE = "wave-by-wave-table"
 
 
 #: Name of the predictive controller (:class:`~agents.predictive.PredictiveAgent`).
@@ -201,6 +211,17 @@ def _policy_entry(policy: Any) -> LabelledController:
     )
 
 
+def wave_by_wave_table_agent(
+    env_config: EnvConfig, table: WaveByWaveTable | None = None
+) -> WaveByWaveTableAgent:
+    """:class:`~agents.wave_by_wave.WaveByWaveTableAgent` on ``env_config``, with the heave
+    position added to its observations if they lack it (a factory for the benchmark,
+    also as ``--controller wave-by-wave-table=agents.suite:wave_by_wave_table_agent``)."""
+    if "position" not in env_config.observations:
+        env_config = env_config.replace(observations=(*env_config.observations, "position"))
+    return WaveByWaveTableAgent(env_config, table=table)
+
+
 def default_controllers(
     policies: Iterable[Any] = (),
     *,
@@ -235,6 +256,10 @@ def default_controllers(
         tuned per sea state on training seeds
         (:class:`~agents.wave_by_wave.WaveByWaveFactory`); it observes the heave
         position besides the env config's observations.
+    ``"wave-by-wave-table"`` (told the sea state, tuned per scatter)
+        :class:`~agents.wave_by_wave.WaveByWaveTableAgent`: the same law with ``(R0, k,
+        phi)`` from the shipped wave-by-wave table for the true Hs and Tp
+        (:func:`wave_by_wave_table_agent`): the yardstick of a generalist.
     ``"wave-by-wave-estimated"`` (blind, tuned per scatter)
         :class:`~agents.wave_by_wave.EstimatedWaveByWaveAgent`: Hs and Tp estimated from
         the observed elevation as ``"estimated-sea-state"`` does, then the same phase
@@ -364,6 +389,13 @@ def default_controllers(
                 wave_by_wave, "told-sea-state", "per-sea-state",
                 "R = R0 exp(k sin(2 theta + phi)) of the buoy's phase at the sea's peak "
                 "frequency (told Tp); R0, k and phi tuned for each sea state on training seeds",
+            ),
+            WAVE_BY_WAVE_TABLE: LabelledController(
+                functools.partial(wave_by_wave_table_agent, table=wave_by_wave_table),
+                "told-sea-state", "per-scatter",
+                "told Hs and Tp, R = R0 exp(k sin(2 theta + phi)) of the buoy's phase with R0, "
+                "k and phi from the wave-by-wave table for them (tuned once over the sweep "
+                "grid)",
             ),
             WAVE_BY_WAVE_ESTIMATED: LabelledController(
                 wave_by_wave_estimated, "blind", "per-scatter",

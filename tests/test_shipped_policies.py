@@ -27,8 +27,12 @@ def test_every_shipped_policy_is_a_complete_run_directory():
 
 
 @pytest.mark.parametrize(
-    "name", ["ppo-specialist", "ppo-generalist", "sac-specialist", "residual-ppo-specialist"]
-)
+    "name",
+    [
+        "ppo-specialist", "ppo-generalist", "sac-specialist", "residual-ppo-specialist",
+        "ppo-student-specialist", "ppo-student-generalist",
+    ],
+)  # fmt: skip
 def test_shipped_policy_reproduces_its_quick_benchmark_figures(name):
     """Per-seed load power on the quick suite's seed-study sea, against the figures the
     quick benchmark recorded in docs/quick/benchmark.json: within 0.1 % (the policies

@@ -198,11 +198,18 @@ def _residual_lines(residual: Any) -> list[str]:
     settings = ", ".join(
         f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
         for k, v in residual.items()
-        if k not in ("base", "scale")
+        if k not in ("base", "scale", "forecast")
+    )
+    forecast = residual.get("forecast")
+    seen = (
+        ""
+        if not isinstance(forecast, dict)
+        else f"; it also sees an AR({forecast.get('order')}) forecast of the elevation "
+        f"{forecast.get('steps')} control intervals ahead"
     )
     return [
         f"- residual: corrects the `{residual.get('base')}` law ({settings}) by at most "
-        f"{residual.get('scale')} action units (`agents.residual`)"
+        f"{residual.get('scale')} action units (`agents.residual`){seen}"
     ]
 
 
