@@ -86,7 +86,8 @@ def test_standard_suites_are_complete_and_held_out():
 # ---------------------------------------------------------------------------- rows
 def test_every_controller_has_a_row_and_the_oracle_ratio_is_exactly_one(result):
     names = [*REFERENCES, "constant-default", "sea-state-table", "estimated-sea-state"]
-    names += ["switching-fixed", "wave-by-wave", "wave-by-wave-estimated", "recorder"]
+    names += ["switching-fixed", "wave-by-wave", "wave-by-wave-table", "wave-by-wave-estimated"]
+    names += ["recorder"]
     assert result.controller_names == names
     assert len(result.rows) == len(TINY.sea_states) * len(names)
     for sea in result.sea_state_names:
@@ -363,3 +364,21 @@ def test_observation_normalization_checks_its_input():
         norm(np.zeros(4))
     with pytest.raises(ValueError, match="var"):
         ObservationNormalization(np.zeros(3), -np.ones(3))
+
+
+def test_the_table_law_row_is_the_wave_by_wave_table_agent(result):
+    """Told the sea state, per-scatter tuning, and the same energy as the agent itself
+    on the same waves (the factory only adds the heave position to the observations)."""
+    from agents import WaveByWaveTableAgent
+    from agents.suite import wave_by_wave_table_agent
+    from wec_gym.evaluation import evaluate
+
+    labels = result.controllers["wave-by-wave-table"]
+    assert (labels["track"], labels["tuning"]) == ("told-sea-state", "per-scatter")
+    sea = result.sea_state_names[0]
+    cfg = TINY.env_config_for(sea)
+    agent = wave_by_wave_table_agent(cfg)
+    assert isinstance(agent, WaveByWaveTableAgent)
+    power = evaluate(agent, agent.env_config, TINY.seeds).mean_load_power
+    row = result.row(sea, "wave-by-wave-table")
+    np.testing.assert_allclose(row.evaluation.mean_load_power, power, rtol=1e-12)
