@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from wec_gym.control import observation_rows
 from wec_gym.envs import EnvConfig
 
 from .residual import ResidualLaw
@@ -310,13 +311,7 @@ class RLPolicy:
         """The law's action plus the model's correction; ``state`` is ``(law memories,
         model state)``."""
         assert self.residual is not None
-        obs = np.asarray(observation, dtype=np.float32)
-        if obs.ndim not in (1, 2):
-            raise ValueError(
-                "observation must be one observation (1-D) or a batch (2-D); got shape "
-                f"{obs.shape}"
-            )
-        rows = obs[None, :] if obs.ndim == 1 else obs
+        rows, single = observation_rows(observation)
         if state is None:
             memories, model_state = None, None
         elif isinstance(state, tuple) and len(state) == 2:
@@ -331,7 +326,7 @@ class RLPolicy:
             self.normalize(augmented), model_state, episode_start, deterministic
         )
         action = self.residual.compose(base_action, correction)
-        return (action[0] if obs.ndim == 1 else action), (memories, model_state)
+        return (action[0] if single else action), (memories, model_state)
 
 
 def _read_config(run_dir: Path) -> dict[str, Any]:

@@ -31,6 +31,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from wec_gym.control import episode_memories
 from wec_gym.envs import OBSERVABLES, EnvConfig
 from wec_gym.physics.checks import require_integer, require_real
 
@@ -371,20 +372,14 @@ class ResidualLaw:
         if obs.ndim != 2:
             raise ValueError(f"observation must be a batch (2-D); got shape {obs.shape}")
         n = obs.shape[0]
-        if memories is not None and len(memories) != n:
-            raise ValueError(f"memories must hold one memory per env ({n}); got {len(memories)}")
-        starts = (
-            np.ones(n, dtype=bool) if episode_start is None or memories is None
-            else np.asarray(episode_start, dtype=bool).reshape(n)
-        )  # fmt: skip
+        memories_now = episode_memories(memories, episode_start, n, self.initial_memory)
         rows = obs.astype(np.float64)
         out = np.empty((n, obs.shape[1] + self.n_features), dtype=np.float32)
+        out[:, : obs.shape[1]] = obs
         base_action = np.empty(n, dtype=np.float32)
         new: list[ResidualMemory] = []
         for i in range(n):
-            memory = self.initial_memory() if starts[i] or memories is None else memories[i]
-            base_action[i], features, memory = self._one(rows[i], memory)
-            out[i, : obs.shape[1]] = obs[i]
+            base_action[i], features, memory = self._one(rows[i], memories_now[i])
             out[i, obs.shape[1] :] = features
             new.append(memory)
         return out, base_action, tuple(new)

@@ -250,3 +250,18 @@ def test_the_told_base_is_tuned_when_the_yaml_gives_no_parameters():
     assert law.base.k >= 0.0 and law.base.R0 > 0.0
     blind = residual_law(BLIND, cfg)
     assert isinstance(blind.base, EstimatedWaveByWaveAgent)
+
+
+def test_predict_without_episode_start_keeps_the_laws_memory():
+    """As every controller's state does (BatchPredictor): without ``episode_start`` the
+    law's memory carries over from call to call, and ``episode_start`` resets it."""
+    policy, _ = _policy(BLIND, 0.0)
+    obs = np.zeros(CFG.observation_layout.size, np.float32)
+    state = None
+    for _ in range(5):
+        _, state = policy.predict(obs, state)
+    assert state[0][0].law.steps == 5
+    _, state = policy.predict(obs, state, episode_start=np.array([True]))
+    assert state[0][0].law.steps == 1
+    with pytest.raises(ValueError, match="episode_start must hold one flag per env"):
+        policy.predict(obs, state, episode_start=np.array([True, False]))

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Generic, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
@@ -35,6 +35,8 @@ __all__ = [
     "Memory",
     "Predictor",
     "checked_action",
+    "episode_memories",
+    "observation_rows",
     "observed_index",
     "observed_sea_state",
     "require_env_config",
@@ -305,38 +307,77 @@ class BatchPredictor(ABC, Generic[Memory]):
         state : tuple
             One memory per env, for the next call.
         """
-        obs = np.asarray(observation, dtype=np.float64)
-        if obs.ndim not in (1, 2):
+        rows, single = observation_rows(observation)
+        memories = episode_memories(state, episode_start, rows.shape[0], self.initial_memory)
+        actions = np.empty((rows.shape[0], 1), dtype=np.float32)
+        for i, row in enumerate(rows):
+            actions[i, 0], memories[i] = self.act(row, memories[i])
+        return (actions[0] if single else actions), tuple(memories)
+
+
+def observation_rows(observation: NDArray[Any]) -> tuple[NDArray[np.float64], bool]:
+    """One observation or a batch of them as a batch, and whether it was one.
+
+    Parameters
+    ----------
+    observation : ndarray
+        Shape ``(n_obs,)`` or ``(n_envs, n_obs)``.
+
+    Returns
+    -------
+    rows : ndarray of float64, shape (n_envs, n_obs)
+    single : bool
+        Whether ``observation`` was one observation (1-D).
+    """
+    obs = np.asarray(observation, dtype=np.float64)
+    if obs.ndim not in (1, 2):
+        raise ValueError(
+            f"observation must be one observation (1-D) or a batch (2-D); got shape {obs.shape}"
+        )
+    return (obs[None, :] if obs.ndim == 1 else obs), obs.ndim == 1
+
+
+def episode_memories(
+    state: Sequence[Memory] | None,
+    episode_start: NDArray[np.bool_] | None,
+    n: int,
+    initial_memory: Callable[[], Memory],
+) -> list[Memory]:
+    """Each env's memory for this step: ``state``'s, afresh where an episode starts.
+
+    The bookkeeping of :meth:`BatchPredictor.predict`, for controllers that carry one
+    memory per env in ``state``.
+
+    Parameters
+    ----------
+    state : sequence or None
+        One memory per env from the previous call; ``None`` starts every env afresh.
+    episode_start : ndarray of bool, optional
+        Shape ``(n,)``: where an episode starts.
+    n : int
+        Envs in the batch.
+    initial_memory : callable
+        Makes a fresh memory.
+    """
+    if state is not None and not (isinstance(state, (tuple, list)) and len(state) == n):
+        size = len(state) if isinstance(state, (tuple, list)) else type(state).__name__
+        raise ValueError(
+            f"state must be None or the state of the previous predict call, one memory "
+            f"per env ({n}); got {size}"
+        )
+    starts = np.zeros(n, dtype=bool)
+    if episode_start is not None:
+        starts = np.asarray(episode_start, dtype=bool).reshape(-1)
+        if starts.shape != (n,):
             raise ValueError(
-                "observation must be one observation (1-D) or a batch (2-D); got shape "
-                f"{obs.shape}"
+                f"episode_start must hold one flag per env ({n}); got shape "
+                f"{np.shape(episode_start)}"
             )
-        rows = obs[None, :] if obs.ndim == 1 else obs
-        n = rows.shape[0]
-        if state is None:
-            memories = [self.initial_memory() for _ in range(n)]
-        elif isinstance(state, (tuple, list)) and len(state) == n:
-            memories = list(state)
-        else:
-            size = len(state) if isinstance(state, (tuple, list)) else type(state).__name__
-            raise ValueError(
-                f"state must be None or the state of the previous predict call, one memory "
-                f"per env ({n}); got {size}"
-            )
-        if episode_start is None:
-            starts = np.zeros(n, dtype=bool)
-        else:
-            starts = np.asarray(episode_start, dtype=bool).reshape(-1)
-            if starts.shape != (n,):
-                raise ValueError(
-                    f"episode_start must hold one flag per env ({n}); got shape "
-                    f"{np.shape(episode_start)}"
-                )
-        actions = np.empty((n, 1), dtype=np.float32)
-        for i in range(n):
-            memory = self.initial_memory() if starts[i] else memories[i]
-            actions[i, 0], memories[i] = self.act(rows[i], memory)
-        return (actions[0] if obs.ndim == 1 else actions), tuple(memories)
+    if state is None:
+        return [initial_memory() for _ in range(n)]
+    return [
+        initial_memory() if start else memory for start, memory in zip(starts, state, strict=True)
+    ]
 
 
 class ConstantResistance(BatchPredictor[None]):
