@@ -194,7 +194,6 @@ def _evaluate_and_keep(
     residual: Any = None,
 ) -> None:
     from agents.policies import ObservationNormalization, RLPolicy
-    from agents.residual import ResidualLaw
 
     venv = model.get_env()
     normaliser = venv if hasattr(venv, "obs_rms") else None
@@ -202,7 +201,7 @@ def _evaluate_and_keep(
         model, env_config, algo=algo, name=run_dir.name,
         normalization=ObservationNormalization.from_vec_normalize(normaliser)
         if normaliser is not None else None,
-        residual=None if residual is None else ResidualLaw.from_dict(residual, env_config),
+        residual=residual,
     )  # fmt: skip
     if callback.validation is None:
         from .validation import ValidationSet
@@ -500,11 +499,15 @@ def train(
             raise ValueError(f"imitation trains PPO students only; got algo {algo!r}")
         imitation_settings = Imitation.from_dict(imitation)
         config["imitation"] = imitation_settings.to_dict()
+    eval_law = None  # the residual law on the evaluation plant
     if residual is not None:
+        from agents.residual import ResidualLaw
+
         from .vec_wrappers import ResidualVecEnv, residual_law
 
         law = residual_law(residual, env_config, eval_config)
         config["residual"] = residual = law.to_dict()
+        eval_law = ResidualLaw.from_dict(residual, eval_config)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.json").write_text(json.dumps(config, indent=2, sort_keys=True))
 
@@ -544,12 +547,12 @@ def train(
         checkpoint_freq,
         curve,
         on_evaluation,
-        residual,
+        eval_law,
     )
     if imitation is not None and not resume:  # the cloned student is a checkpoint too
         callback.init_callback(model)
         _evaluate_and_keep(
-            algo, model, run_dir, eval_config, eval_seeds, curve, callback, residual
+            algo, model, run_dir, eval_config, eval_seeds, curve, callback, eval_law
         )
     remaining = budget - int(model.num_timesteps)
     try:
@@ -564,7 +567,7 @@ def train(
     final_evaluation = not curve or curve[-1]["timesteps"] < model.num_timesteps
     if final_evaluation:
         _evaluate_and_keep(
-            algo, model, run_dir, eval_config, eval_seeds, curve, callback, residual
+            algo, model, run_dir, eval_config, eval_seeds, curve, callback, eval_law
         )
     save_checkpoint(model, run_dir, curve)
     if final_evaluation and on_evaluation is not None:
