@@ -25,7 +25,6 @@ told the sea state, nor any future sample.
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any
 
@@ -34,12 +33,17 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
-from wec_gym.envs import EnvConfig, WaveToWireEnv
+from wec_gym.envs import EnvConfig
 from wec_gym.physics.checks import require_in_range, require_integer
 from wec_gym.physics.kernel_interface import SignalTable
 
-from .base import BatchPredictor
-from .preview import DEFAULT_CANDIDATES, DEFAULT_INITIAL_SWEEPS, DEFAULT_SWEEPS, PreviewObservation
+from .preview import (
+    DEFAULT_CANDIDATES,
+    DEFAULT_INITIAL_SWEEPS,
+    DEFAULT_SWEEPS,
+    PlanningAgent,
+    PreviewObservation,
+)
 
 __all__ = [
     "ForecastObservation",
@@ -236,7 +240,7 @@ class ForecastObservation(PreviewObservation):
         return SignalTable(float(nodes[0]), float(h), value, slope)
 
 
-class PredictiveAgent(BatchPredictor[None]):
+class PredictiveAgent(PlanningAgent):
     """Plans on an autoregressive forecast of the excitation force (see the module).
 
     Runs in envs wrapped by :class:`ForecastObservation` (its ``env_wrapper``, which
@@ -252,6 +256,8 @@ refit_every, noise
         The settings of :class:`ForecastObservation`.
     """
 
+    wrapper = ForecastObservation
+
     def __init__(
         self,
         env_config: EnvConfig | None = None,
@@ -266,31 +272,8 @@ refit_every, noise
         refit_every: float = DEFAULT_REFIT_EVERY,
         noise: float = DEFAULT_NOISE,
     ) -> None:
-        cfg = EnvConfig() if env_config is None else env_config
-        if not isinstance(cfg, EnvConfig):
-            raise TypeError(f"env_config must be an EnvConfig; got {type(cfg).__name__}")
-        self.settings: dict[str, Any] = {
-            "horizon": float(horizon),
-            "candidates": candidates if isinstance(candidates, int) else tuple(candidates),
-            "sweeps": sweeps, "initial_sweeps": initial_sweeps, "lookahead_dt": lookahead_dt,
-            "order": order, "sample_dt": sample_dt, "fit_window": fit_window,
-            "refit_every": refit_every, "noise": noise,
-        }  # fmt: skip
-        ForecastObservation(WaveToWireEnv(env_config=cfg), **self.settings)  # checks them
-
-    @property
-    def env_wrapper(self) -> functools.partial[ForecastObservation]:
-        """Wraps an env in :class:`ForecastObservation` with this agent's settings."""
-        return functools.partial(ForecastObservation, **self.settings)
-
-    def initial_memory(self) -> None:
-        """Nothing: the forecast and the plan live in the env's wrapper."""
-        return None
-
-    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
-        """The planned action, the observation's last entry."""
-        return float(observation[-1]), None
-
-    def __repr__(self) -> str:
-        settings = ", ".join(f"{k}={v!r}" for k, v in self.settings.items())
-        return f"PredictiveAgent({settings})"
+        self._use_settings(
+            env_config, horizon=horizon, candidates=candidates, sweeps=sweeps,
+            initial_sweeps=initial_sweeps, lookahead_dt=lookahead_dt, order=order,
+            sample_dt=sample_dt, fit_window=fit_window, refit_every=refit_every, noise=noise,
+        )  # fmt: skip

@@ -21,7 +21,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -35,7 +35,7 @@ from wec_gym.physics.lookahead import refine_plan
 
 from .base import BatchPredictor
 
-__all__ = ["PreviewAgent", "PreviewObservation", "preview_candidates"]
+__all__ = ["PlanningAgent", "PreviewAgent", "PreviewObservation", "preview_candidates"]
 
 #: Default look-ahead horizon [s], candidates per interval and sweeps per interval.
 DEFAULT_HORIZON = 4.0
@@ -222,7 +222,49 @@ class PreviewObservation(gym.Wrapper[NDArray[np.float32], Any, NDArray[np.float3
         return self._plan.copy()
 
 
-class PreviewAgent(BatchPredictor[None]):
+class PlanningAgent(BatchPredictor[None]):
+    """Base of the controllers whose decisions are made by a planning env wrapper.
+
+    The wrapper (:attr:`wrapper`, applied by :func:`wec_gym.evaluation.evaluate` through
+    :attr:`env_wrapper`) plans on copies of the plant and appends its first action to
+    each observation; the agent returns that entry. Subclasses say which wrapper and
+    pass its settings to :meth:`_use_settings`.
+    """
+
+    #: The planning wrapper the agent runs in.
+    wrapper: ClassVar[type[PreviewObservation]] = PreviewObservation
+
+    def _use_settings(self, env_config: EnvConfig | None, **settings: Any) -> None:
+        """Keep the wrapper's settings (the horizon as a float, the candidates as an int or
+        a tuple) and check them all now, on ``env_config``, rather than in the first env."""
+        cfg = EnvConfig() if env_config is None else env_config
+        if not isinstance(cfg, EnvConfig):
+            raise TypeError(f"env_config must be an EnvConfig; got {type(cfg).__name__}")
+        candidates = settings["candidates"]
+        settings["horizon"] = float(settings["horizon"])
+        settings["candidates"] = candidates if isinstance(candidates, int) else tuple(candidates)
+        self.settings: dict[str, Any] = settings
+        self.wrapper(WaveToWireEnv(env_config=cfg), **settings)
+
+    @property
+    def env_wrapper(self) -> functools.partial[PreviewObservation]:
+        """Wraps an env in :attr:`wrapper` with this agent's settings."""
+        return functools.partial(self.wrapper, **self.settings)
+
+    def initial_memory(self) -> None:
+        """Nothing: the plan lives in the env's wrapper."""
+        return None
+
+    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
+        """The planned action, the observation's last entry."""
+        return float(observation[-1]), None
+
+    def __repr__(self) -> str:
+        settings = ", ".join(f"{k}={v!r}" for k, v in self.settings.items())
+        return f"{type(self).__name__}({settings})"
+
+
+class PreviewAgent(PlanningAgent):
     """Clairvoyant preview reference: applies the first interval of a look-ahead plan.
 
     A non-causal reference that no real device can run (see the module docstring): it
@@ -247,32 +289,7 @@ class PreviewAgent(BatchPredictor[None]):
         initial_sweeps: int = DEFAULT_INITIAL_SWEEPS,
         lookahead_dt: float | None = None,
     ) -> None:
-        cfg = EnvConfig() if env_config is None else env_config
-        if not isinstance(cfg, EnvConfig):
-            raise TypeError(f"env_config must be an EnvConfig; got {type(cfg).__name__}")
-        self.settings: dict[str, Any] = {
-            "horizon": float(horizon),
-            "candidates": candidates if isinstance(candidates, int) else tuple(candidates),
-            "sweeps": sweeps,
-            "initial_sweeps": initial_sweeps,
-            "lookahead_dt": lookahead_dt,
-        }
-        # checks every setting now rather than in the first env
-        PreviewObservation(WaveToWireEnv(env_config=cfg), **self.settings)
-
-    @property
-    def env_wrapper(self) -> functools.partial[PreviewObservation]:
-        """Wraps an env in :class:`PreviewObservation` with this agent's settings."""
-        return functools.partial(PreviewObservation, **self.settings)
-
-    def initial_memory(self) -> None:
-        """Nothing: the plan lives in the env's wrapper."""
-        return None
-
-    def act(self, observation: NDArray[np.float64], memory: None) -> tuple[float, None]:
-        """The planned action, the observation's last entry."""
-        return float(observation[-1]), None
-
-    def __repr__(self) -> str:
-        settings = ", ".join(f"{k}={v!r}" for k, v in self.settings.items())
-        return f"PreviewAgent({settings})"
+        self._use_settings(
+            env_config, horizon=horizon, candidates=candidates, sweeps=sweeps,
+            initial_sweeps=initial_sweeps, lookahead_dt=lookahead_dt,
+        )  # fmt: skip
