@@ -57,6 +57,7 @@ __all__ = [
     "SeaStateInterpolator",
     "SeaStateOracleAgent",
     "SwitchingLoadAgent",
+    "held_resistance",
     "tune_switching_agent",
 ]
 
@@ -166,6 +167,33 @@ class SeaStateOracleAgent(BatchPredictor[None]):
         hs, tp = observed_sea_state(observation, self._size, "SeaStateOracleAgent")
         r = self.optimal_resistance(hs, tp)
         return checked_action("resistance", r, self.env_config.resistance_range), None
+
+
+def held_resistance(
+    initial_resistance: float | None,
+    table_resistances: NDArray[np.float64],
+    resistance_range: tuple[float, float],
+) -> float:
+    """The resistance an estimating controller holds before its first estimate [ohm].
+
+    ``initial_resistance`` if given (checked against the range), else the geometric mean
+    of its table's resistances, held inside ``resistance_range``.
+
+    Parameters
+    ----------
+    initial_resistance : float or None
+        The resistance asked for [ohm].
+    table_resistances : ndarray
+        The resistances of the controller's table [ohm].
+    resistance_range : (float, float)
+        The env's ``(R_min, R_max)`` [ohm].
+    """
+    if initial_resistance is not None:
+        checked_action("initial_resistance", initial_resistance, resistance_range)
+        return float(initial_resistance)
+    middle = float(np.exp(np.log(table_resistances).mean()))
+    r_min, r_max = resistance_range
+    return min(max(middle, r_min), r_max)
 
 
 class SeaStateEstimator:
@@ -346,13 +374,9 @@ class EstimatedSeaStateAgent(BatchPredictor[EstimatorMemory]):
         self.min_window = estimator.min_window
         self.update_every = estimator.update_every
         self.spectrum = spectrum
-        if initial_resistance is None:
-            middle = float(np.exp(np.log(self.table.dataset["R_opt"].values).mean()))
-            r_min, r_max = self.resistance_range
-            self.initial_resistance = min(max(middle, r_min), r_max)
-        else:
-            checked_action("initial_resistance", initial_resistance, self.resistance_range)
-            self.initial_resistance = float(initial_resistance)
+        self.initial_resistance = held_resistance(
+            initial_resistance, self.table.dataset["R_opt"].values, self.resistance_range
+        )
 
     def initial_memory(self) -> EstimatorMemory:
         """An empty record and the initial resistance."""

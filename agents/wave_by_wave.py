@@ -58,7 +58,7 @@ from .base import (
     observed_sea_state,
     require_env_config,
 )
-from .baselines import SeaStateEstimator
+from .baselines import SeaStateEstimator, held_resistance
 from .tables import DEFAULT_WAVE_BY_WAVE_TABLE, WaveByWaveTable, normalised_law
 from .tuning import TUNING_DURATION, TunedFactory
 
@@ -559,13 +559,9 @@ class EstimatedWaveByWaveAgent(BatchPredictor[EstimatedLawMemory]):
         )
         self._law = _PhaseLaw(cfg, owner)
         self.resistance_range = cfg.resistance_range
-        if initial_resistance is None:
-            middle = float(np.exp(np.log(self.table.dataset["R0"].values).mean()))
-            r_min, r_max = self.resistance_range
-            self.initial_resistance = min(max(middle, r_min), r_max)
-        else:
-            checked_action("initial_resistance", initial_resistance, self.resistance_range)
-            self.initial_resistance = float(initial_resistance)
+        self.initial_resistance = held_resistance(
+            initial_resistance, self.table.dataset["R0"].values, self.resistance_range
+        )
 
     def law(self, Hs: float, Tp: float) -> tuple[float, float, float, float]:
         """``(R0 [ohm], k [-], phi [rad], omega_p [rad/s])`` for an estimate (Hs [m], Tp [s]).
