@@ -36,6 +36,7 @@ from wec_gym.envs import OBSERVABLES, EnvConfig
 from wec_gym.physics.checks import require_integer, require_real
 
 from .base import BatchPredictor, observed_index, require_env_config
+from .predictive import fit_autoregression, forecast_autoregression
 from .wave_by_wave import EstimatedLawMemory, EstimatedWaveByWaveAgent, WaveByWaveAgent
 
 __all__ = [
@@ -154,8 +155,6 @@ class ElevationForecast:
         self, observation: NDArray[np.float64], memory: ForecastMemory
     ) -> tuple[list[float], ForecastMemory]:
         """Take the elevation sample; the features and the memory after it."""
-        from .predictive import fit_autoregression, forecast_autoregression
-
         sample = float(observation[self.eta_index]) * self.eta_scale
         record = (*memory.record, sample)[-self.window :]
         coefficients, since = memory.coefficients, memory.since_fit + 1
@@ -165,7 +164,9 @@ class ElevationForecast:
                 coefficients, since = tuple(float(a) for a in fitted), 0
         if not coefficients:
             return [0.0] * self.steps + [0.0], ForecastMemory(record, coefficients, since)
-        future = forecast_autoregression(np.array(record), np.array(coefficients), self.steps)
+        # the model reads only its last `order` samples
+        latest = np.array(record[-self.order :])
+        future = forecast_autoregression(latest, np.array(coefficients), self.steps)
         low, high = OBSERVABLES["eta"].low, OBSERVABLES["eta"].high
         values = [min(max(v / self.eta_scale, low), high) for v in future]
         return [*values, 1.0], ForecastMemory(record, coefficients, since)
